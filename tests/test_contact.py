@@ -194,8 +194,8 @@ def test_tabulated_profile_agrees_with_cone():
 
 @pytest.mark.parametrize("text, problem", [
     (None, "cannot be read"),
-    ("shift,r,angle,kw,kr\n0.0,0.445,0.1,0.0\n", "five finite numbers"),
-    ("shift,r,angle,kw,kr\n0.0,0.445,0.1,0.0,x\n0.1,0.445,0.1,0.0,3.0\n", "five finite"),
+    ("shift,r,angle,kw,kr\n0.0,0.445,0.1,0.0\n", "five or six finite numbers"),
+    ("shift,r,angle,kw,kr\n0.0,0.445,0.1,0.0,x\n0.1,0.445,0.1,0.0,3.0\n", "five or six finite"),
     ("shift,r,angle,kw,kr\n0.0,0.445,0.1,0.0,3.0\n", "1 data rows"),
     ("h\n0.0,0.445,0.1,0.0,3.0\n-0.01,0.445,0.1,0.0,3.0\n", "strictly increasing"),
     ("h\n-0.01,0.445,0.1,0.0,3.0\n0.01,0.445,0.1,-5.0,3.0\n", "not a Hertzian"),

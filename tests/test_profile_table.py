@@ -50,3 +50,24 @@ def test_equivalent_conicity_at_3_mm(profile):
     # generous, physically plausible, and still catches a misplaced rail or wheel, a wrong
     # shift sign or wrong units (all of which move gamma_e far outside it).
     assert 0.05 < gamma < 0.4
+
+
+def test_contact_drop_is_continuous_where_the_radius_jumps(profile):
+    # The contact point jumps across the tread at 0.21 and 5.0 mm: the rolling radius jumps
+    # (0.46 and 2.1 mm) while the drop, the minimum gap between the profiles, only bends.
+    # Steps of 0.1 mm: the drop changes by less than 0.06 mm per step everywhere.
+    s = np.arange(-0.0099, 0.0066, 1e-4)
+    g = profile.tread(s)
+    assert np.max(np.abs(np.diff(g.rolling_radius))) > 4e-4
+    assert np.max(np.abs(np.diff(g.drop))) < 6e-5
+    assert g.drop[np.argmin(np.abs(s))] == pytest.approx(0.0, abs=2e-5)
+    assert np.all(np.diff(g.drop) > 0.0)   # the wheel reaches lower towards its flange
+
+
+def test_five_column_table_takes_the_drop_from_the_radius(tmp_path):
+    path = tmp_path / "cone.csv"
+    rows = ["shift,r,angle,kw,kr"] + [f"{s:.4f},{0.445 + 0.1 * s:.6f},0.0997,0.0,3.333"
+                                      for s in (-0.01, 0.0, 0.01)]
+    path.write_text("\n".join(rows) + "\n")
+    g = TabulatedProfile(path).tread(np.array([-0.005, 0.004]))
+    np.testing.assert_allclose(g.drop, g.rolling_radius - 0.445, atol=1e-12)

@@ -31,6 +31,9 @@ Set-up (our choices)
   used as is (no further rotation).
 * Wheelset back-to-back 1360 mm: the flange back (wheel y = -70 mm) is placed at 1360/2 mm, so
   the nominal rolling circle of a centred wheelset is at y = 750 mm (= contact.half_gauge).
+* Contact drop (the sixth column): gap(0) - gap(shift), the change of the minimum vertical
+  distance between the profiles; the elastic penetration is measured from it, so it stays
+  continuous where the contact point (and the rolling radius) jumps.
 * Nominal rolling radius r0 = 0.445 m (the Y32 wheel of Mazilu 2009) at the S1002 nominal
   rolling circle (wheel y = 0, 70 mm from the flange back); rolling radius = r0 + z_wheel(y_c).
 * Rigid contact, one wheel on its rail, wheelset roll and yaw NEGLECTED (the table is a
@@ -220,9 +223,10 @@ def equivalent_conicity(shift, radius, amplitude, n=720):
 def write_table(rows):
     """The contact function file (TabulatedProfile format)."""
     lines = ["shift [m],rolling_radius [m],contact_angle [rad],"
-             "wheel_transverse_curvature [1/m],rail_transverse_curvature [1/m]"]
-    for s, r, a, kw, kr in rows:
-        lines.append(f"{s:.4f},{r:.9f},{a:.9f},{kw:.6f},{kr:.6f}")
+             "wheel_transverse_curvature [1/m],rail_transverse_curvature [1/m],"
+             "contact_drop [m]"]
+    for s, r, a, kw, kr, drop in rows:
+        lines.append(f"{s:.4f},{r:.9f},{a:.9f},{kw:.6f},{kr:.6f},{drop:.9f}")
     TABLE.write_text("\n".join(lines) + "\n")
 
 
@@ -282,7 +286,9 @@ def main():
     contacts = [geo.contact(float(s)) for s in shifts]
     k, before, after, tread_jumps = find_jumps(geo, contacts)
     f_before, f_after = geo.functions(before), geo.functions(after)
-    rows = [(c.shift * 1e-3, *geo.functions(c)) for c in contacts[:k]]
+    gap0 = geo.contact(0.0).gap
+    # contact drop: gap(0) - gap(shift) [m], continuous through the tread jumps
+    rows = [(c.shift * 1e-3, *geo.functions(c), 1e-3 * (gap0 - c.gap)) for c in contacts[:k]]
     bad = [r[0] for r in rows if r[3] + r[4] <= 0.0]
     if bad:
         raise RuntimeError(f"non-Hertzian tread contact at shifts {bad} m")

@@ -6,7 +6,8 @@ Per wheel (side s = +1 left, -1 right) and per contact point (tread, flange):
   flange, s (y_wheelset - y_rail); the contact angle includes the rail roll (Mazilu 2009,
   eqs 16-17: gamma +/- phi_s);
 * tread: Hertz normal force on the penetration of the wheel into the rail,
-  delta = (z_rail - z_contact) cos(delta), z_contact = z + s e roll - (r - r0);
+  delta = (z_rail - z_contact) cos(delta), z_contact = z + s e roll - drop (the profile's
+  contact drop, r - r0 on a cone: ``fmus.common.contact``);
   flange: Hertz normal force on the lateral overlap past the flange clearance, normal to
   the flange face, delta_f = (shift - clearance) sin(delta_f).  The two are separate points,
   so the bi-contact (tread unloading while the flange is loaded) appears by itself;
@@ -150,7 +151,7 @@ class WheelRailContact:
 
         # normal forces: tread penetration, flange overlap
         r_t = tread.rolling_radius
-        z_contact = z[0] + self._se_wheel * roll[0] - (r_t - self.r0)
+        z_contact = z[0] + self._se_wheel * roll[0] - tread.drop
         tread_approach = (rail_z[0] - z_contact) * cos_d[0]
         flange_approach = (shift[1] - self.profile.flange.clearance) * self._sin_flange
         normal = data.normal_force(np.array((tread_approach, flange_approach)))

@@ -35,18 +35,26 @@ scales it to the actual load.
 
 Tabulated contact function file (:class:`TabulatedProfile`)
 ------------------------------------------------------------
-A CSV text file: one header line, then one row per lateral shift with five comma-separated
-numbers (blank lines are ignored)::
+A CSV text file: one header line, then one row per lateral shift with five or six
+comma-separated numbers (blank lines are ignored)::
 
     shift [m], rolling_radius [m], contact_angle [rad],
-    wheel_transverse_curvature [1/m], rail_transverse_curvature [1/m]
+    wheel_transverse_curvature [1/m], rail_transverse_curvature [1/m][, contact_drop [m]]
 
 * ``shift`` strictly increasing and spanning 0 (the nominal rolling radius ``r0`` is the
   row value interpolated at shift 0);
 * ``rolling_radius`` > 0, ``|contact_angle|`` < pi/2;
 * curvatures of the profile cross-sections at the contact point: positive convex, negative
   concave (a cone: 0; a 300 mm rail crown: 1/0.3), with wheel + rail > 0 (a conformal or
-  concave-dominated contact is not Hertzian).
+  concave-dominated contact is not Hertzian);
+* ``contact_drop`` (optional): how far the wheel would have to be lowered, from its height
+  at zero shift, to touch the rail again at this shift [m]: the change of the minimum
+  vertical gap between the profiles, gap(0) - gap(shift).  It is what the elastic
+  penetration is measured from.  For a cone on a flat rail it is r - r0, which is used
+  when the column is absent.  Unlike r - r0 it stays continuous where the contact point
+  jumps across the tread (the minimum of a gap that moves continuously is continuous), so
+  a jump of the rolling radius changes the creepages, as it does on the real profiles, but
+  not the normal force.
 Between rows every column is linear in the shift; outside the table the end rows hold
 (the table should extend beyond the flange clearance).  ``profiles/conical_0124.csv`` is
 the pure cone of conicity 0.124, r0 = 0.445 m on a 300 mm rail crown (Mazilu 2009 data).
@@ -382,6 +390,7 @@ class TreadGeometry(NamedTuple):
     rolling_radius: np.ndarray  #: [m]
     contact_angle: np.ndarray  #: [rad], positive tilting towards the track centre
     contact: ContactData  #: curvature sums, Hertz constant, creep data
+    drop: np.ndarray  #: [m] lowering that restores contact from the zero-shift height
 
     def creep_coefficients(self, normal_force):
         """Kalker coefficients at the tread normal force [N] (see ContactData)."""
@@ -517,10 +526,12 @@ class ConicalFlangedProfile(_FlangedProfile):
         return self._angle, self._contact
 
     def tread(self, shift):
-        """Tread contact at ``shift`` [m]: rolling radius r0 + conicity * shift [m]."""
+        """Tread contact at ``shift`` [m]: rolling radius r0 + conicity * shift [m], the
+        same drop."""
         shift = np.asarray(shift, dtype=float)
         angle, contact = self._constants(shift.shape)
-        return TreadGeometry(self.r0 + self.conicity * shift, angle, contact)
+        drop = self.conicity * shift
+        return TreadGeometry(self.r0 + drop, angle, contact, drop)
 
 
 class TabulatedProfile(_FlangedProfile):
@@ -542,8 +553,11 @@ flange_rail_transverse_radius : float
                  flange_rail_transverse_radius=0.013):
         self.path = str(path)
         table = self._read(self.path)
+        self.has_drop = table.shape[1] == 6
         self._table = _Table(table[:, 0], table[:, 1:].T)
-        r0 = float(self._table(np.float64(0.0))[0])
+        at_zero = self._table(np.float64(0.0))
+        r0 = float(at_zero[0])
+        self._drop0 = float(at_zero[4]) if self.has_drop else 0.0   # drop 0 at shift 0
         super().__init__(r0, flange_clearance, flange_angle, flange_radius_offset,
                          flange_wheel_transverse_radius, flange_rail_transverse_radius)
 
@@ -558,8 +572,8 @@ flange_rail_transverse_radius : float
         if not file.is_absolute() and not file.exists() and (PROFILE_DIR / file).exists():
             file = PROFILE_DIR / file
         try:
-            t = read_table(file, 5, "shift, rolling radius, contact angle, wheel and rail "
-                                    "transverse curvature")
+            t = read_table(file, (5, 6), "shift, rolling radius, contact angle, wheel and "
+                                         "rail transverse curvature[, contact drop]")
         except TableError as err:
             raise fail(str(err)) from None
         checks = (
@@ -576,11 +590,14 @@ flange_rail_transverse_radius : float
         return t
 
     def tread(self, shift):
-        """Tread contact at ``shift`` [m], every field interpolated linearly in the shift."""
-        radius, angle, wheel_curv, rail_curv = self._table(np.asarray(shift, dtype=float))
+        """Tread contact at ``shift`` [m], every field interpolated linearly in the shift;
+        without a contact_drop column the drop is r - r0."""
+        radius, angle, wheel_curv, rail_curv, *drop = self._table(
+            np.asarray(shift, dtype=float))
         A = 0.5 * np.cos(angle) / radius  # as curvature_sums, with curvatures
         B = 0.5 * (wheel_curv + rail_curv)
-        return TreadGeometry(radius, angle, contact_data(A, B))
+        drop = drop[0] - self._drop0 if drop else radius - self.r0
+        return TreadGeometry(radius, angle, contact_data(A, B), drop)
 
 
 def nadal_limit(flange_angle, mu):

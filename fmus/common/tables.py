@@ -20,13 +20,15 @@ class TableError(ValueError):
     """What is wrong with a table file (one line, no path: the caller adds it)."""
 
 
-def read_table(path: str | Path, columns: int, what: str) -> np.ndarray:
+def read_table(path: str | Path, columns: int | tuple[int, ...], what: str) -> np.ndarray:
     """Rows of ``columns`` finite numbers after one header line, as a (rows, columns) array.
 
-    ``what`` names the columns for messages ("position, lateral, vertical [m]").  Blank
-    lines are skipped; at least two data rows and strictly increasing first-column values
-    are required.
+    ``columns`` is the count, or a tuple of the allowed counts (every row of a file has the
+    count of its first row).  ``what`` names the columns for messages ("position, lateral,
+    vertical [m]").  Blank lines are skipped; at least two data rows and strictly increasing
+    first-column values are required.
     """
+    allowed = (columns,) if isinstance(columns, int) else tuple(columns)
     try:
         lines = Path(path).read_text(encoding="utf-8").splitlines()
     except (OSError, UnicodeDecodeError) as exc:
@@ -37,11 +39,13 @@ def read_table(path: str | Path, columns: int, what: str) -> np.ndarray:
             continue
         try:
             row = [float(c) for c in line.split(",")]
-            ok = len(row) == columns and all(math.isfinite(c) for c in row)
+            ok = len(row) in allowed and all(math.isfinite(c) for c in row)
+            if ok and rows and len(row) != len(rows[0]):
+                allowed, ok = (len(rows[0]),), False
         except ValueError:
             ok = False
         if not ok:
-            count = _WORDS.get(columns, str(columns))
+            count = " or ".join(_WORDS.get(c, str(c)) for c in allowed)
             raise TableError(f"line {number} is not {count} finite numbers separated by "
                              f"commas ({what}): {line!r}")
         rows.append(row)
