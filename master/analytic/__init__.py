@@ -1,0 +1,1 @@
+"""Closed-form and analytic models of the papers, independent of the FMUs."""
