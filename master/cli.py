@@ -3,6 +3,7 @@
     railcosim build [--force] [NAME ...]
     railcosim run [SCENARIO] [--out DIR] [--stop-time S] [--step S] [--algorithm A]
                   [--coupling-order K] [--no-plots]
+    railcosim stability [SCENARIO] [--speeds 40:90:2.5] [--component C] [--vary P=v,v]
     railcosim validate
     railcosim info FMU
 
@@ -45,7 +46,24 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--coupling-order", type=int, choices=[0, 1, 2], default=None)
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--monolithic", action="store_true",
-                   help="reference run: the same models in one ODE, stiff scipy solver, no FMUs")
+                   help="reference run: the same models in one ODE, a scipy solver at tight "
+                        "tolerances (DOP853, rtol 1e-8), no FMUs")
+
+    p = sub.add_parser("stability", help="eigenvalues against speed and the linear critical "
+                                         "speed of a scenario's assembled models")
+    p.add_argument("scenario", nargs="?", type=Path, default=None)
+    p.add_argument("--speeds", default="30:100:5",
+                   help="speed grid [m/s]: start:stop:step or v1,v2,... (default 30:100:5)")
+    p.add_argument("--component", default="bogie", help="component whose speed is varied")
+    p.add_argument("--parameter", default="speed", help="its speed parameter")
+    p.add_argument("--modes", type=int, default=4, help="least damped modes to tabulate")
+    p.add_argument("--max-frequency", type=float, default=30.0,
+                   help="tabulate modes up to this frequency [Hz] (the vehicle's; default 30)")
+    p.add_argument("--vary", action="append", default=[], metavar="PARAMETER=v1,v2",
+                   help="also find the critical speed with this parameter of the component "
+                        "set to each value (repeatable)")
+    p.add_argument("--out", type=Path, default=None, help="output folder")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plot")
 
     sub.add_parser("validate", help="fmpy validation of every built FMU")
 
@@ -56,8 +74,8 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO if args.verbose else logging.CRITICAL,
                         format="%(message)s", stream=sys.stderr)
     try:
-        return {"build": _build, "run": _run, "validate": _validate, "info": _info}[
-            args.command](args)
+        return {"build": _build, "run": _run, "stability": _stability, "validate": _validate,
+                "info": _info}[args.command](args)
     except CosimError as err:
         print(f"railcosim {args.command}: {err}", file=sys.stderr)
         return 2
@@ -110,6 +128,38 @@ def _run(args) -> int:
     if not run.completed:
         print(f"railcosim run: {run.error}", file=sys.stderr)
         return 1
+    return 0
+
+
+def _stability(args) -> int:
+    from . import stability
+    from .scenario import Scenario
+
+    scenario = Scenario.from_file(args.scenario or DEFAULT_SCENARIO)
+    speeds = stability.parse_range(args.speeds)
+    variations = dict(stability.parse_variation(v) for v in args.vary)
+    result = stability.analyse(scenario, speeds, args.component, args.parameter, args.modes,
+                               variations, max_frequency=args.max_frequency)
+    out_dir = Path(args.out or Path("results") / scenario.name / "stability")
+    files = stability.write(result, out_dir, scenario.name, plots=not args.no_plots)
+    print(f"{scenario.name}: {len(speeds)} speeds from {speeds[0]:g} to {speeds[-1]:g} m/s")
+    print(f"{'speed [m/s]':>11} {'frequency [Hz]':>14} {'damping ratio':>13}  (least damped)")
+    for m in result.modes:
+        if m.rank == 1:
+            print(f"{m.speed:11.2f} {m.frequency:14.3f} {m.damping_ratio:13.4f}")
+    if result.critical_speed is None:
+        print("no linear critical speed in the range")
+    else:
+        print(f"linear critical speed {result.critical_speed:.3f} m/s, frequency "
+              f"{result.critical_frequency:.3f} Hz, wavelength "
+              f"{result.critical_wavelength:.2f} m")
+    for v in result.variations:
+        vc = v["critical_speed_m_s"]
+        text = "none in the range" if vc is None else (f"{vc:.3f} m/s at "
+                                                       f"{v['frequency_Hz']:.3f} Hz")
+        print(f"  {v['parameter']} = {v['value']:g}: critical speed {text}")
+    for path in files:
+        print(f"wrote {path}")
     return 0
 
 

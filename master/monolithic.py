@@ -139,10 +139,22 @@ def linear_critical_speed(scenario: Scenario, speeds, component: str = "bogie",
     raise ScenarioError(f"no linear critical speed between {speeds[0]} and {speeds[-1]} m/s")
 
 
+#: scipy solvers the monolithic run accepts (solve_ivp names)
+METHODS = ("DOP853", "Radau", "BDF", "LSODA", "RK45")
+
+
 def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
-                        method: str = "LSODA"):
-    """Solve the assembled ODE with a stiff scipy solver and write the same results file as
+                        atol: float = 1e-10, method: str = "DOP853"):
+    """Solve the assembled ODE with a scipy solver at tight tolerances (``rtol`` [1],
+    ``atol`` in the states' SI units) and write the same results file as
     ``master.run.simulate`` (same columns, same communication points, same decimation).
+
+    The default is DOP853 (explicit, 8th order): on the Y32 bogie on the elastic track,
+    1 s of the 2.1 mm defect case at rtol 1e-8, atol 1e-10 took 12.6 s and 32 750
+    right-hand sides, against 91 s (LSODA) and 100 s (Radau, finite-difference Jacobian)
+    for the same answer (docs/coupling.md): the fastest contact modes (~4 kHz) are
+    resolved at the steps the accuracy asks for anyway, so a stiff method buys nothing
+    there.  ``method = "Radau"`` or ``"BDF"`` is there for stiffer models.
 
     Returns a ``RunResult``.  Stop conditions are checked on the recorded points: the results
     end at the first point where one holds.
@@ -158,6 +170,9 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
 
     s = scenario.simulation
     check_settings(s)
+    if method not in METHODS:
+        raise ScenarioError(f"monolithic: method '{method}' is not one of "
+                            f"{', '.join(METHODS)}")
     asm = Assembly.from_scenario(scenario)
     index = {n: i for i, n in enumerate(asm.names)}
     if scenario.output.signals is None:
@@ -169,13 +184,13 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
     n_steps = int(round((s.stop_time - s.start_time) / s.step))
     every = scenario.output.decimation
     ks = sorted(set(range(0, n_steps + 1, every)) | {n_steps})
-    t_eval = s.start_time + np.array(ks) * s.step
+    # communication points; the last one is the stop time (no rounding past it)
+    t_eval = np.minimum(s.start_time + np.array(ks) * s.step, s.stop_time)
     out_dir = Path(output_dir)
     wall0 = _time.perf_counter()
     x0 = asm.initial_state()
-    scale = np.maximum(np.abs(x0), 1e-6)
     sol = solve_ivp(asm.rhs, (s.start_time, s.stop_time), x0, method=method, t_eval=t_eval,
-                    rtol=rtol, atol=rtol * scale * 1e-3)
+                    rtol=rtol, atol=atol)
     stops = [(f"{c}.{v} {op} {val:g}", c, v, _OPS[op], val)
              for c, v, op, val in map(parse_condition, s.stop_when)]
     recorder = CsvRecorder(out_dir / "results.csv", [f"{c}.{v}" for c, v in signals], units)
