@@ -73,6 +73,9 @@ TEST_FMUS: dict[str, FmuSpec] = {s.name: s for s in (
             "y = u + offset, no state: a link of a direct-feedthrough chain (test case)"),
     FmuSpec("Ramp", "testing.adder", "RampModel", ("testing",),
             "y = slope * t: the source of an adder chain (test case)"),
+    FmuSpec("LinearWheelset", "testing.wheelset", "LinearWheelsetModel", ("testing",),
+            "Wheelset on lateral and yaw springs with linear creep: the closed-form "
+            "critical speed case (test case)"),
 )}
 
 
