@@ -99,3 +99,18 @@ def test_large_defect_derails_and_stops_the_run(fmu_dir, run_dir):
     res = run.results
     assert res["bogie.derailment"][-1] == 1.0
     assert res.time[-1] < 1.0
+
+
+def test_initial_lateral_start_keeps_both_wheels_loaded():
+    # the large-amplitude start of the Hopf diagram: frame and wheelsets shifted 7 mm, each
+    # wheelset lifted and rolled so that both wheels keep their static load
+    m = Y32BogieModel({"initial.lateral": 7e-3})
+    x = m.initial_state()
+    y = m.outputs(0.0, x, m.default_inputs())
+    for axle in (1, 2):
+        left, right = (y[m.output_index(f"axle{axle}.{s}.tread_normal_force")]
+                       for s in ("left", "right"))
+        assert left == pytest.approx(right, rel=1e-9)
+        assert y[m.output_index(f"axle{axle}.wheelset.lateral")] == pytest.approx(7e-3)
+    # the linear forces still act about the centred equilibrium
+    assert np.all(m.equilibrium == Y32BogieModel({}).initial_state())

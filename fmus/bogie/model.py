@@ -90,7 +90,9 @@ class BogieModel(Model):
         self._static_z = self._static_wheelset_z()   # wheelset z at equilibrium [m]
         # the equilibrium about which the linear forces act (wheelset z at the static
         # penetration)
-        self.equilibrium = self.initial_state()
+        self.equilibrium = np.zeros(2 * self.n_q)
+        for i in range(self.n_wheelsets):
+            self.equilibrium[N_FRAME + N_WS * i + 2] = self._static_z
 
     def _static_wheelset_z(self) -> float:
         """Wheelset height [m] at which the contact carries the static axle load on a centred,
@@ -169,9 +171,21 @@ class BogieModel(Model):
         return -np.hstack((k_mat, c_mat)) / self._mass[:, None]
 
     def initial_state(self) -> np.ndarray:
-        x = np.zeros(2 * self.n_q)
+        """The static equilibrium, with the frame and the wheelsets shifted laterally by
+        ``initial.lateral``."""
+        x = self.equilibrium.copy()
+        y0 = self.p["initial.lateral"]
+        if y0 == 0.0:
+            return x
+        # each wheel keeps its static penetration: the wheelset rises by the mean of its
+        # wheels' contact drops and rolls by their difference over the gauge
+        drop_left, drop_right = self.contact.profile.tread(np.array([y0, -y0])).drop
+        x[FRAME_DOF.index("y")] += y0
         for i in range(self.n_wheelsets):
-            x[N_FRAME + N_WS * i + 2] = self._static_z
+            ws = N_FRAME + N_WS * i
+            x[ws + WHEELSET_DOF.index("y")] += y0
+            x[ws + WHEELSET_DOF.index("z")] += 0.5 * (drop_left + drop_right)
+            x[ws + WHEELSET_DOF.index("roll")] += (drop_left - drop_right) / (2.0 * self.contact.e)
         return x
 
     # -- equations -----------------------------------------------------------------------

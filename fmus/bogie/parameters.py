@@ -27,6 +27,10 @@ def bogie_parameters(n_wheelsets: int, positions: tuple[float, ...]) -> tuple[Pa
                   low=0.5, high=150.0),
         Parameter("start_position", 0.0, "m", "Track position of the bogie centre at t = 0",
                   low=-1e6, high=1e6),
+        Parameter("initial.lateral", 0.0, "m",
+                  "Lateral displacement of the frame and every wheelset at t = 0, at rest (a "
+                  "large-amplitude start for limit-cycle studies; 0 = centred)",
+                  low=-0.02, high=0.02),
         # frame (Mazilu 2009: suspended mass of the bogie, centre of mass at axle level)
         Parameter("frame.mass", 3680.0, "kg", "Frame mass m", low=1.0, high=1e6),
         Parameter("frame.roll_inertia", 3680.0, "kg.m2", "Frame roll inertia I_x", low=1e-3,
