@@ -114,3 +114,30 @@ def test_initial_lateral_start_keeps_both_wheels_loaded():
         assert y[m.output_index(f"axle{axle}.wheelset.lateral")] == pytest.approx(7e-3)
     # the linear forces still act about the centred equilibrium
     assert np.all(m.equilibrium == Y32BogieModel({}).initial_state())
+
+
+def test_running_mean_y_over_q_follows_a_first_order_lag():
+    # derailment.y_over_q_length L: d(mean)/dt = (Y/Q - mean) V / L for every wheel
+    m = Y32BogieModel({"derailment.y_over_q_length": 2.0, "initial.lateral": 3e-3})
+    x = m.initial_state()
+    u = m.default_inputs()
+    x[2 * m.n_q:] = 0.0
+    dx = m.derivatives(0.0, x, u)
+    wheel = m.contact.evaluate(x[m._iwheels], m.io.rails(u), m.speed)
+    np.testing.assert_allclose(dx[2 * m.n_q:], wheel.y_over_q * m.speed / 2.0, rtol=1e-12)
+    # at the centred equilibrium the means sit at the static Y/Q: no drift
+    centred = Y32BogieModel({})
+    x0 = centred.initial_state()
+    assert np.max(np.abs(centred.derivatives(0.0, x0, centred.default_inputs())[
+        2 * centred.n_q:])) < 1e-9
+
+
+def test_derailment_indicator_uses_the_mean_y_over_q():
+    m = Y32BogieModel({})
+    x = m.initial_state()
+    u = m.default_inputs()
+    i_flag, i_ratio = m.output_index("derailment"), m.output_index("max_nadal_ratio")
+    assert m.outputs(0.0, x, u)[i_flag] == 0.0
+    x[2 * m.n_q] = 1.01 * m.contact.nadal            # leading left wheel's mean Y/Q
+    y = m.outputs(0.0, x, u)
+    assert y[i_flag] == 1.0 and y[i_ratio] == pytest.approx(1.01)

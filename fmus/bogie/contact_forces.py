@@ -64,7 +64,11 @@ class ContactResult:
     xi_y: np.ndarray
     xi_sp: np.ndarray
     rolling_radius: np.ndarray
-    derailed: bool
+    unloaded: bool                 # a tread normal force below the unloading limit
+    # set by the bogie model from its running-mean states (Y/Q over a length of track):
+    y_over_q_mean: np.ndarray | None = None
+    nadal_ratio_mean: np.ndarray | None = None
+    derailed: bool = False
 
 
 class WheelRailContact:
@@ -203,7 +207,11 @@ class WheelRailContact:
         load = fz
         y_over_q = guiding / np.maximum(load, 1.0)
         nadal_ratio = y_over_q / self.nadal
-        derailed = bool((n_t < self.unloaded).any() or (nadal_ratio > 1.0).any())
+        unloaded = bool((n_t < self.unloaded).any())
         return ContactResult(generalised.T, spin_torque, -fy, -fz, n_t, n_f, guiding, load,
                              y_over_q, nadal_ratio, (n_f > 0.0).astype(float), xi_x[0],
-                             xi_y[0], xi_sp[0], r_t, derailed)
+                             xi_y[0], xi_sp[0], r_t, unloaded)
+
+    def y_over_q(self, forces: np.ndarray) -> np.ndarray:
+        """Y/Q of every wheel from its (5, n_wheels) generalised forces (``wheel_loads``)."""
+        return -self.side * forces[1] / np.maximum(forces[2], 1.0)

@@ -51,6 +51,10 @@ WHEEL_OUTPUTS = (
     ("y_over_q", "1", "Derailment quotient Y/Q of the {side} wheel of axle {i}", "y_over_q"),
     ("nadal_ratio", "1", "Y/Q over the Nadal limit of the flange angle and friction, {side} "
                          "wheel of axle {i}", "nadal_ratio"),
+    ("y_over_q_mean", "1", "Y/Q of the {side} wheel of axle {i} averaged over the running "
+                           "length derailment.y_over_q_length (first-order lag; instantaneous "
+                           "when the length is 0): what the derailment indicator compares with "
+                           "the Nadal limit", "y_over_q_mean"),
     ("flange_contact", "1", "1 while the flange of the {side} wheel of axle {i} touches the rail",
      "flange_contact"),
     ("creepage_longitudinal", "1", "Longitudinal creepage at the tread, {side} wheel of axle {i}",
@@ -109,8 +113,10 @@ class BogieInterface:
                              "Lateral acceleration of the frame centre"))
         outs.append(Variable("derailment", "1", "1 when a wheel is unloaded (tread normal force "
                              "below derailment.unload_fraction of the static wheel load) or its "
-                             "Y/Q exceeds the Nadal limit"))
-        outs.append(Variable("max_nadal_ratio", "1", "Largest nadal_ratio of all wheels"))
+                             "Y/Q averaged over derailment.y_over_q_length exceeds the Nadal "
+                             "limit"))
+        outs.append(Variable("max_nadal_ratio", "1", "Largest y_over_q_mean of all wheels over "
+                             "the Nadal limit (the derailment indicator fires above 1)"))
         self.output_specs = tuple(outs)
 
         # index arrays of the hot path: inputs per wheel (ws1 L, ws1 R, ws2 L, ...), outputs
@@ -168,8 +174,9 @@ class BogieInterface:
     # -- outputs -------------------------------------------------------------------------
     def assemble_outputs(self, model, t, x, acc, wheel) -> np.ndarray:
         head = [model.speed, model.p["start_position"] + model.speed * t, float(wheel.derailed),
-                float(wheel.nadal_ratio.max())]
+                float(wheel.nadal_ratio_mean.max())]
         # the offset is zero on the velocities: x - offset holds q (from equilibrium) and v
+        qv = (x - model.equilibrium)[:2 * model.n_q]
         source = np.concatenate([head] + [getattr(wheel, f) for *_, f in WHEEL_OUTPUTS]
-                                + [x - model.equilibrium, acc])
+                                + [qv, acc])
         return source[self._output_index]

@@ -16,6 +16,13 @@ infinite contact stiffness, and the normal forces (and the tread unloading while
 is loaded, the bi-contact) follow from the penetration of each wheel into its rail, whose
 position comes from the track.
 
+Derailment indicator: a wheel unloaded (its tread normal force below
+``derailment.unload_fraction`` of the static wheel load, Mazilu 2009's criterion), or a
+wheel's Y/Q, averaged over the running length ``derailment.y_over_q_length`` (2 m, as EN 14363
+evaluates it), above the Nadal limit.  The average is a first-order lag of time constant
+L / V, one state per wheel after the mechanical ones: a flange impact whose Y/Q passes the
+Nadal limit for a few milliseconds does not climb the rail.
+
 Equations per wheelset (eqs 6-11 of Mazilu 2009, gyroscopic terms included, with the
 physically sound reading of the inertias: I_0 = 740 kg m2 for roll and yaw, I_0e = 210 kg m2
 the spin inertia, see ``docs/bogie.md``)::
@@ -63,6 +70,9 @@ class BogieModel(Model):
         self.x_axles = np.array([p[f"axle{i}.x"] for i in range(1, nw + 1)])
         self.speed = p["speed"]
         self.n_q = N_FRAME + (N_WS + 2) * nw
+        self.n_mean = 2 * nw                 # running-mean Y/Q of every wheel (states)
+        length = p["derailment.y_over_q_length"]
+        self._mean_rate = self.speed / length if length > 0.0 else 0.0   # [1/s]
         self.contact = WheelRailContact(p, nw)
         self.io = BogieInterface(nw)
         self.input_specs = self.io.input_specs
@@ -90,9 +100,12 @@ class BogieModel(Model):
         self._static_z = self._static_wheelset_z()   # wheelset z at equilibrium [m]
         # the equilibrium about which the linear forces act (wheelset z at the static
         # penetration)
-        self.equilibrium = np.zeros(2 * self.n_q)
+        self.equilibrium = np.zeros(2 * self.n_q + self.n_mean)
         for i in range(self.n_wheelsets):
             self.equilibrium[N_FRAME + N_WS * i + 2] = self._static_z
+        # the running means start at the static Y/Q of the centred bogie
+        _, wheel = self._evaluate(0.0, self.equilibrium, self.default_inputs(), True)
+        self.equilibrium[2 * self.n_q:] = wheel.y_over_q
 
     def _static_wheelset_z(self) -> float:
         """Wheelset height [m] at which the contact carries the static axle load on a centred,
@@ -132,7 +145,11 @@ class BogieModel(Model):
             names += [(f"axle{i}.left.spin", "rad"), (f"axle{i}.right.spin", "rad")]
         pos = [Variable(n, u, f"{n} (from static equilibrium)") for n, u in names]
         vel = [Variable(n + "_rate", u + "/s", f"rate of {n}") for n, u in names]
-        return tuple(pos + vel)
+        mean = [Variable(f"axle{i}.{side}.y_over_q_mean", "1",
+                         f"Y/Q of the {side} wheel of axle {i} averaged over "
+                         "derailment.y_over_q_length")
+                for i in range(1, self.n_wheelsets + 1) for side in ("left", "right")]
+        return tuple(pos + vel + mean)
 
     def _mass_vector(self) -> np.ndarray:
         p = self.p
@@ -204,15 +221,24 @@ class BogieModel(Model):
         per_ws = self._sum_wheels @ forces.reshape(-1) - self._axle_loads
         gen = np.concatenate((io.frame_loads(u), per_ws,
                               spin_torque + io.wheel_drive_torques(u)))
-        acc = self._linear @ (x - self.equilibrium) + gen / self._mass
-        return acc, wheel
+        nqv = 2 * self.n_q
+        acc = self._linear @ (x[:nqv] - self.equilibrium[:nqv]) + gen / self._mass
+        if diagnostics:
+            return acc, wheel
+        return acc, self.contact.y_over_q(forces)
 
     def derivatives(self, t, x, u):
-        acc, _ = self._evaluate(t, x, u, diagnostics=False)
-        return np.concatenate((x[self.n_q:], acc))
+        acc, y_over_q = self._evaluate(t, x, u, diagnostics=False)
+        nqv = 2 * self.n_q
+        mean_rate = self._mean_rate * (y_over_q - x[nqv:])    # first-order lag, tau = L / V
+        return np.concatenate((x[self.n_q:nqv], acc, mean_rate))
 
     def outputs(self, t, x, u):
         acc, wheel = self._evaluate(t, x, u, diagnostics=True)
+        mean = x[2 * self.n_q:] if self._mean_rate > 0.0 else wheel.y_over_q
+        wheel.y_over_q_mean = mean
+        wheel.nadal_ratio_mean = mean / self.contact.nadal
+        wheel.derailed = wheel.unloaded or bool((wheel.nadal_ratio_mean > 1.0).any())
         return self.io.assemble_outputs(self, t, x, acc, wheel)
 
 

@@ -102,6 +102,12 @@ def bogie_parameters(n_wheelsets: int, positions: tuple[float, ...]) -> tuple[Pa
         Parameter("contact.creep_factor", 1.0, "1",
                   "Factor on the Kalker creep coefficients (1 = Kalker's theory)", low=0.01,
                   high=2.0),
+        Parameter("derailment.y_over_q_length", 2.0, "m",
+                  "Running length over which Y/Q is averaged before the derailment indicator "
+                  "compares it with the Nadal limit: a first-order lag of time constant "
+                  "length / V (EN 14363 evaluates (Y/Q) as a 2 m sliding mean; a flange "
+                  "impact of a few ms does not climb the rail); 0 = instantaneous",
+                  low=0.0, high=100.0),
         Parameter("derailment.unload_fraction", 0.01, "1",
                   "A wheel counts as unloaded when its tread normal force falls below this "
                   "fraction of the static wheel load", low=0.0, high=1.0),
