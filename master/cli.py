@@ -4,6 +4,8 @@
     railcosim run [SCENARIO] [--out DIR] [--stop-time S] [--step S] [--algorithm A]
                   [--coupling-order K] [--no-plots]
     railcosim stability [SCENARIO] [--speeds 40:90:2.5] [--component C] [--vary P=v,v]
+    railcosim hopf [SCENARIO] [--speeds 56:80:2] [--stop-time S] [--workers N]
+                   [--scheduler ADDRESS]
     railcosim validate
     railcosim info FMU
 
@@ -65,6 +67,34 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", type=Path, default=None, help="output folder")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plot")
 
+    p = sub.add_parser("hopf", help="bifurcation diagram of a hunting bogie from co-simulation "
+                                    "runs on Dask workers: nonlinear critical, linear critical "
+                                    "and derailment speeds")
+    p.add_argument("scenario", nargs="?", type=Path, default=None)
+    p.add_argument("--speeds", default="56:80:2",
+                   help="speed grid [m/s] of the stable branch: start:stop:step or v1,v2,...")
+    p.add_argument("--unstable-speeds", default=None,
+                   help="speeds [m/s] of the defect-threshold bisections (default: the grid "
+                        "speeds between the end of the stable branch and the linear critical "
+                        "speed)")
+    p.add_argument("--stop-time", type=float, default=5.0, help="length of every run [s]")
+    p.add_argument("--window", type=float, default=1.0,
+                   help="window of the decay/cycle test at the end of each run [s]")
+    p.add_argument("--speed-tolerance", type=float, default=0.25,
+                   help="bisections on speed stop at this bracket [m/s]")
+    p.add_argument("--amplitude-range", default="0.5e-3,6e-3",
+                   help="defect amplitudes [m] that bracket the threshold: low,high")
+    p.add_argument("--amplitude-tolerance", type=float, default=0.05e-3,
+                   help="defect bisections stop at this bracket [m]")
+    p.add_argument("--initial-lateral", type=float, default=None,
+                   help="large-amplitude start [m] (default 0.9 x the flange clearance)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="local Dask worker processes (default: one per core)")
+    p.add_argument("--scheduler", default=None,
+                   help="address of an existing Dask scheduler (tcp://host:8786)")
+    p.add_argument("--out", type=Path, default=None, help="output folder")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plot")
+
     sub.add_parser("validate", help="fmpy validation of every built FMU")
 
     p = sub.add_parser("info", help="variables, units and descriptions of an FMU")
@@ -74,8 +104,8 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO if args.verbose else logging.CRITICAL,
                         format="%(message)s", stream=sys.stderr)
     try:
-        return {"build": _build, "run": _run, "stability": _stability, "validate": _validate,
-                "info": _info}[args.command](args)
+        return {"build": _build, "run": _run, "stability": _stability, "hopf": _hopf,
+                "validate": _validate, "info": _info}[args.command](args)
     except CosimError as err:
         print(f"railcosim {args.command}: {err}", file=sys.stderr)
         return 2
@@ -158,6 +188,54 @@ def _stability(args) -> int:
         text = "none in the range" if vc is None else (f"{vc:.3f} m/s at "
                                                        f"{v['frequency_Hz']:.3f} Hz")
         print(f"  {v['parameter']} = {v['value']:g}: critical speed {text}")
+    for path in files:
+        print(f"wrote {path}")
+    return 0
+
+
+def _hopf(args) -> int:
+    from . import hopf
+    from .scenario import Scenario
+    from .stability import parse_range
+
+    scenario = Scenario.from_file(args.scenario or DEFAULT_SCENARIO)
+    lo_hi = parse_range(args.amplitude_range)
+    if len(lo_hi) != 2:
+        raise ValueError(f"--amplitude-range '{args.amplitude_range}': expected low,high [m]")
+    settings = hopf.HopfSettings(
+        speeds=parse_range(args.speeds),
+        unstable_speeds=parse_range(args.unstable_speeds) if args.unstable_speeds else None,
+        stop_time=args.stop_time, window=args.window, speed_tolerance=args.speed_tolerance,
+        amplitude_range=(lo_hi[0], lo_hi[1]), amplitude_tolerance=args.amplitude_tolerance,
+        initial_lateral=args.initial_lateral)
+    out_dir = Path(args.out or Path("results") / scenario.name / "hopf")
+    if args.fmu_dir is not None:
+        import os
+        os.environ["RAILCOSIM_FMU_DIR"] = str(args.fmu_dir.resolve())  # for the workers
+    diagram = hopf.trace(scenario, settings, out_dir, scheduler=args.scheduler,
+                         workers=args.workers, progress=sys.stderr.isatty())
+    files = hopf.write(diagram, out_dir, plots=not args.no_plots)
+    print(f"{scenario.name}: bifurcation diagram from {len(settings.speeds)} speeds")
+    print(f"{'speed [m/s]':>11} {'outcome':>8} {'amplitude [mm]':>14} {'frequency [Hz]':>14}")
+    for r in diagram.stable:
+        amp = 1e3 * r["amplitude_m"] if r["outcome"] == "cycle" else float("nan")
+        freq = r["frequency_Hz"] if r["outcome"] == "cycle" else float("nan")
+        print(f"{r['speed_m_s']:11.2f} {r['outcome']:>8} {amp:14.2f} {freq:14.2f}")
+    for u in diagram.unstable:
+        if "unstable_amplitude_m" in u:
+            print(f"unstable cycle at {u['speed_m_s']:.2f} m/s: threshold defect "
+                  f"{1e3 * u['threshold_low_m']:.3f}-{1e3 * u['threshold_high_m']:.3f} mm, "
+                  f"amplitude {1e3 * u['unstable_amplitude_m']:.2f} mm")
+        else:
+            print(f"unstable cycle at {u['speed_m_s']:.2f} m/s: {u.get('note', '')}")
+
+    def speed(v):
+        return "not found" if v is None else f"{v:.2f} m/s"
+    print(f"nonlinear critical speed {speed(diagram.nonlinear_critical_speed)}, linear "
+          f"critical speed {speed(diagram.linear_critical_speed)}, derailment speed "
+          f"{speed(diagram.derailment_speed)}")
+    for note in diagram.notes:
+        print(f"note: {note}")
     for path in files:
         print(f"wrote {path}")
     return 0

@@ -25,6 +25,8 @@ def _client(scheduler: str | None, workers: int | None):
         from dask.distributed import Client, LocalCluster
     except ImportError as exc:  # pragma: no cover - dask is a dependency
         raise ScenarioError(f"parallel runs need dask[distributed] ({exc})") from None
+    for name in ("distributed", "distributed.nanny", "distributed.scheduler"):
+        logging.getLogger(name).setLevel(logging.ERROR)   # no worker start/stop chatter
     if scheduler:
         try:
             return Client(scheduler, timeout="10s"), None
