@@ -85,3 +85,41 @@ def test_validate_and_build(fmu_dir, command):
     assert r.returncode == 0, r.stderr
     if command == ["validate"]:
         assert r.stdout.count("valid") >= 3 and "problem" not in r.stdout
+
+
+def test_run_monolithic_writes_the_same_files(fmu_dir, tmp_path):
+    out = tmp_path / "mono"
+    r = railcosim("run", "--stop-time", "0.05", "--monolithic", "--no-plots", "--out", out)
+    assert r.returncode == 0, r.stderr
+    co = tmp_path / "co"
+    assert railcosim("run", "--stop-time", "0.05", "--no-plots", "--out", co).returncode == 0
+    mono_header = (out / "results.csv").read_text().splitlines()[0]
+    assert mono_header == (co / "results.csv").read_text().splitlines()[0]
+
+
+def test_stability_on_the_default_scenario(tmp_path):
+    r = railcosim("stability", "--speeds", "55:75:10", "--no-plots", "--out", tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "linear critical speed 65." in r.stdout
+    assert (tmp_path / "stability.csv").exists()
+
+
+def test_hopf_on_a_small_case(fmu_dir, tmp_path):
+    # two speeds, short runs, coarse bisections: the whole pipeline on 1 worker process
+    r = railcosim("hopf", "--speeds", "60,70", "--stop-time", "0.4", "--window", "0.15",
+                  "--speed-tolerance", "6", "--amplitude-range", "1e-3,4e-3",
+                  "--amplitude-tolerance", "4e-3", "--workers", "1", "--out", tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "linear critical speed 65." in r.stdout
+    data = json.loads((tmp_path / "hopf.json").read_text())
+    assert [s["speed_m_s"] for s in data["stable"]] == [60.0, 70.0]
+    assert all(s["outcome"] in ("decays", "cycle", "derails") for s in data["stable"])
+    for name in ("hopf.csv", "hopf.png"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+def test_hopf_bad_input_is_one_line_and_exit_2(tmp_path):
+    r = railcosim("hopf", "--speeds", "70,60", "--out", tmp_path)
+    assert r.returncode == 2
+    assert r.stderr.strip().count("\n") == 0 and "speeds must be at least two increasing" \
+        in r.stderr

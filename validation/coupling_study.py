@@ -18,7 +18,11 @@ rtol 1e-10.  Each scheme (Jacobi and Gauss-Seidel with input extrapolation of or
 * the observed order log2(e(H) / e(H/2)) of ``error_lateral`` between consecutive steps;
 * stable: the run completes, with no stop condition firing and ``error_lateral`` < 0.5.
 
-The runs go to Dask worker processes (``master.parallel``).
+The accuracy runs go to Dask worker processes (``master.parallel``), two at a time on the
+development machine, so their wall times are only indicative.  The wall time that picks
+the default is measured afterwards: for each scheme, the largest step within the 1 %
+tolerance is run again ``--repeats`` times, one run at a time in this process, the
+schemes interleaved; the report quotes the medians.
 """
 
 from __future__ import annotations
@@ -132,7 +136,8 @@ def _call(function, **kwargs):
     return function(**kwargs)
 
 
-def measure(stop: float, workers: int | None, scheduler: str | None) -> dict:
+def measure(stop: float, workers: int | None, scheduler: str | None,
+            repeats: int) -> dict:
     todo = jobs(stop)
     # the longest runs first, so the workers stay busy to the end
     order = sorted(todo, key=lambda k: (k[0] != "reference", k[1]))
@@ -150,9 +155,32 @@ def measure(stop: float, workers: int | None, scheduler: str | None) -> dict:
                                              if k not in ("time", "lateral")},
                          **compare(run, ref)})
     ref_check = compare({**ref, "peak_guiding_N": ref["peak_guiding_N"]}, ref_fine)
-    return {"stop_s": stop, "reference": {k: v for k, v in ref.items()
-                                          if k not in ("time", "lateral")},
+    timing(rows, stop, repeats)
+    return {"stop_s": stop, "repeats": repeats,
+            "reference": {k: v for k, v in ref.items() if k not in ("time", "lateral")},
             "reference_vs_rtol_1e-10": ref_check, "rows": rows}
+
+
+def timing(rows: list[dict], stop: float, repeats: int) -> None:
+    """Median wall time of each scheme's largest step within TOLERANCE, runs one at a time
+    (module docstring); stored in the row as ``timed_wall_s``."""
+    candidates = []
+    for label in SCHEMES:
+        good = [r for r in rows if r["scheme"] == label and r["stable"]
+                and abs(r["error_peak_guiding"]) <= TOLERANCE]
+        if good:
+            candidates.append(max(good, key=lambda r: r["step_s"]))
+    walls = {id(r): [] for r in candidates}
+    for k in range(repeats):
+        for r in candidates:
+            run = cosim_run(r["algorithm"], r["order"], r["step_s"], stop,
+                            RUNS / f"timing_{r['algorithm']}_{r['order']}_{r['step_s']:g}")
+            walls[id(r)].append(run["wall_s"])
+            print(f"timing {k + 1}/{repeats}: {r['scheme']} at {r['step_s']:g} s: "
+                  f"{run['wall_s']:.2f} s", flush=True)
+    for r in candidates:
+        r["timed_wall_s"] = float(np.median(walls[id(r)]))
+        r["timed_walls_s"] = walls[id(r)]
 
 
 def orders(rows: list[dict]) -> None:
@@ -164,9 +192,10 @@ def orders(rows: list[dict]) -> None:
 
 
 def default_choice(rows: list[dict]) -> dict:
-    """The run of least wall time whose peak guiding force is within TOLERANCE."""
-    good = [r for r in rows if r["stable"] and abs(r["error_peak_guiding"]) <= TOLERANCE]
-    return min(good, key=lambda r: r["wall_s"]) if good else {}
+    """The run of least timed (median) wall time whose peak guiding force is within
+    TOLERANCE."""
+    good = [r for r in rows if "timed_wall_s" in r]
+    return min(good, key=lambda r: r["timed_wall_s"]) if good else {}
 
 
 def plot(data: dict) -> list[str]:
@@ -234,8 +263,8 @@ def write_report(data: dict, plots: list[str]) -> None:
         f"at min(H, {SOLVER_STEP_MAX:g} s). A run counts as stable when it completes with "
         "no stop condition and a lateral error under 50 %.",
         "",
-        "| scheme | H [s] | lateral error | order | peak Y error | wall [s] | real-time "
-        "factor | doStep per FMU per step | outcome |",
+        "| scheme | H [s] | lateral error | order | peak Y error | wall [s] (2 at a time) | "
+        "timed wall [s] (median, alone) | doStep per FMU per step | outcome |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
@@ -244,7 +273,7 @@ def write_report(data: dict, plots: list[str]) -> None:
         lines.append(
             f"| {r['scheme']} | {r['step_s']:g} | {fmt(r['error_lateral'])} | "
             f"{fmt(r.get('observed_order'), '.2f')} | {fmt(r['error_peak_guiding'], pct=True)} | "
-            f"{r['wall_s']:.1f} | {fmt(r['real_time_factor'], '.3f')} | "
+            f"{r['wall_s']:.1f} | {fmt(r.get('timed_wall_s'), '.2f')} | "
             f"{r['doSteps_per_fmu_step']:.2f} | {outcome} |")
     lines += ["", "Largest stable step of each scheme (of the steps run):", ""]
     for label in SCHEMES:
@@ -256,7 +285,10 @@ def write_report(data: dict, plots: list[str]) -> None:
             f"**Default.** The run of least wall time with the peak guiding force within "
             f"{100 * TOLERANCE:g} % of the monolithic one is **{best['scheme']} at "
             f"H = {best['step_s']:g} s** (peak Y {100 * best['error_peak_guiding']:+.2f} %, "
-            f"lateral error {best['error_lateral']:.3g}, {best['wall_s']:.1f} s wall). "
+            f"lateral error {best['error_lateral']:.3g}, median {best['timed_wall_s']:.2f} s "
+            f"wall over {data['repeats']} runs alone: "
+            + ", ".join(f"{r['scheme']} at {r['step_s']:g} s {r['timed_wall_s']:.2f} s"
+                        for r in rows if "timed_wall_s" in r) + "). "
             "The seed 001 scenarios use it; `tests/test_coupling.py` checks it on a short run.",
             ""]
     lines += [f"![{p}](coupling/{p})" for p in plots] + [""]
@@ -268,13 +300,15 @@ def main() -> None:
     parser.add_argument("--stop", type=float, default=0.86, help="simulated time [s]")
     parser.add_argument("--workers", type=int, default=None, help="local worker processes")
     parser.add_argument("--scheduler", default=None, help="address of a Dask scheduler")
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="timed repetitions of each scheme's fastest accurate run")
     parser.add_argument("--report-only", action="store_true",
                         help="rewrite the report from the saved JSON")
     args = parser.parse_args()
     if args.report_only:
         data = json.loads(DATA.read_text())
     else:
-        data = measure(args.stop, args.workers, args.scheduler)
+        data = measure(args.stop, args.workers, args.scheduler, args.repeats)
         PLOTS.mkdir(parents=True, exist_ok=True)
         DATA.write_text(json.dumps(data, indent=1) + "\n")
     write_report(data, plot(data))
