@@ -222,10 +222,15 @@ def _hopf(args) -> int:
         freq = r["frequency_Hz"] if r["outcome"] == "cycle" else float("nan")
         print(f"{r['speed_m_s']:11.2f} {r['outcome']:>8} {amp:14.2f} {freq:14.2f}")
     for u in diagram.unstable:
-        if "unstable_amplitude_m" in u:
+        if hopf.is_unstable_cycle(u):
             print(f"unstable cycle at {u['speed_m_s']:.2f} m/s: threshold defect "
                   f"{1e3 * u['threshold_low_m']:.3f}-{1e3 * u['threshold_high_m']:.3f} mm, "
                   f"amplitude {1e3 * u['unstable_amplitude_m']:.2f} mm")
+        elif "threshold_high_m" in u:
+            print(f"at {u['speed_m_s']:.2f} m/s defects above "
+                  f"{1e3 * u['threshold_low_m']:.3f}-{1e3 * u['threshold_high_m']:.3f} mm "
+                  f"{hopf.above_outcome(u).replace('derails', 'derail')}, smaller ones decay "
+                  "(no unstable cycle)")
         else:
             print(f"unstable cycle at {u['speed_m_s']:.2f} m/s: {u.get('note', '')}")
 

@@ -141,6 +141,22 @@ def _defect_end(sc: Scenario, settings: HopfSettings, speed: float) -> float | N
     return (start + length - origin - offset) / speed
 
 
+def above_outcome(u: dict) -> str | None:
+    """Outcome just above the threshold of a defect bisection ("cycle" or "derails")."""
+    if "threshold_high_m" not in u:
+        return None
+    if "above_outcome" in u:
+        return u["above_outcome"]
+    return next((r["outcome"] for r in u["runs"] if r["defect_m"] == u["threshold_high_m"]),
+                None)
+
+
+def is_unstable_cycle(u: dict) -> bool:
+    """The threshold separates decay from the flange cycle (not from derailment): the
+    amplitude there is the unstable limit cycle's."""
+    return above_outcome(u) == "cycle"
+
+
 def _alive(outcome: str) -> bool:
     """The motion does not die out (``bisect_speed`` with ``above = "alive"``)."""
     return outcome in ("cycle", "derails")
@@ -190,6 +206,7 @@ def bisect_defect(scenario: Scenario, settings: HopfSettings, speed: float,
             lo = mid
     cycle = [runs[a]["amplitude_after_defect_m"] for a in (lo, hi)]
     result.update({"threshold_low_m": lo, "threshold_high_m": hi,
+                   "above_outcome": runs[hi]["outcome"],
                    "unstable_amplitude_m": float(np.nanmean(cycle)),
                    "runs": [runs[a] for a in sorted(runs)]})
     return result
@@ -207,6 +224,7 @@ class HopfDiagram:
     derailment_speed: float | None  #: [m/s]
     refinements: dict = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
+    coupling: str = ""  #: the scenario's coupling scheme and step
 
 
 def _flange_clearance(scenario: Scenario, settings: HopfSettings) -> float:
@@ -252,7 +270,10 @@ def trace(scenario: Scenario, settings: HopfSettings, out_dir: Path,
                         progress=progress)
     _raise_failed(grid)
     stable = [grid[v] for v in settings.speeds]
-    diagram = HopfDiagram(scenario.name, stable, [], v_lin, f_lin, None, None)
+    sim = scenario.simulation
+    diagram = HopfDiagram(scenario.name, stable, [], v_lin, f_lin, None, None,
+                          coupling=f"{sim.algorithm}, coupling order {sim.coupling_order}, "
+                                   f"H = {sim.step:g} s")
 
     # 2. bisections: where the branch ends, where derailment starts, the unstable cycle
     jobs = {}
@@ -344,7 +365,7 @@ def _plot(d: HopfDiagram, path: Path) -> Path:
     dec = [r for r in d.stable if r["outcome"] == "decays"]
     ax.plot([r["speed_m_s"] for r in dec], [0.0] * len(dec), "o", color="C2", mfc="none",
             label="decays (centred running)")
-    uns = [u for u in d.unstable if "unstable_amplitude_m" in u]
+    uns = [u for u in d.unstable if is_unstable_cycle(u)]
     ax.plot([u["speed_m_s"] for u in uns], [1e3 * u["unstable_amplitude_m"] for u in uns],
             "s--", color="C1", label="unstable limit cycle (defect threshold)")
     for v, name, c in ((d.nonlinear_critical_speed, "nonlinear critical", "C0"),
