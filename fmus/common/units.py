@@ -14,6 +14,7 @@ UNITS: dict[str, dict[str, int]] = {
     "m": {"m": 1},
     "m2": {"m": 2},
     "1/m": {"m": -1},
+    "1/(m.s)": {"m": -1, "s": -1},  # rate of change of a curvature
     "m/s": {"m": 1, "s": -1},
     "m/s2": {"m": 1, "s": -2},
     "kg": {"kg": 1},

@@ -69,6 +69,10 @@ AXLE_OUTPUTS = (
     ("track_roll_rate", "rad/s", "roll rate of the rails under axle {i}"),
     ("irregularity_lateral", "m", "lateral (alignment) irregularity at axle {i}"),
     ("irregularity_vertical", "m", "vertical (level) irregularity at axle {i}"),
+    ("curvature_rate", "1/(m.s)", "rate of change of the design curvature at axle {i}: "
+                                  "d curvature/ds times the speed"),
+    ("cant_rate", "rad/s", "rate of change of the design cant angle at axle {i}: "
+                           "d cant/ds times the speed"),
 )
 
 

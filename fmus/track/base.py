@@ -1,9 +1,10 @@
 """What every track model shares: the axle slots, the irregularity, the output layout.
 
 A concrete track (``RigidTrackModel``, ``ElasticTrackModel``) only supplies the rail
-deflection under each axle; this base adds the design geometry (straight and level until
-curves exist) and the irregularity at each axle's track position, and lays the outputs out
-as ``fmus.track.interface`` names them.
+deflection under each axle; this base adds the design geometry (``fmus.track.design``:
+curvature, cant and their rates; straight and level by default) and the irregularity at each
+axle's track position, and lays the outputs out as ``fmus.common.wheel_rail`` names them.
+The rail positions stay in the track-following frame: the design curves the frame itself.
 """
 
 from __future__ import annotations
@@ -12,8 +13,10 @@ import numpy as np
 
 from ..common.model import Model
 from ..common.wheel_rail import (AXLE_OUTPUTS, MAX_AXLES, OUTPUTS_PER_AXLE, RAIL_OUTPUTS,
-                                 axle_parameters,
-                        track_outputs, vehicle_inputs, wheel_force_inputs)
+                                 axle_parameters, track_outputs, vehicle_inputs,
+                                 wheel_force_inputs)
+from .design import design_parameters
+from .design import from_parameters as design_from_parameters
 from .irregularity import from_parameters, irregularity_parameters
 
 _N_AXLE_OUT = len(AXLE_OUTPUTS)
@@ -24,12 +27,13 @@ class TrackModel(Model):
 
     @classmethod
     def parameter_specs(cls):
-        return axle_parameters() + irregularity_parameters()
+        return axle_parameters() + irregularity_parameters() + design_parameters()
 
     def _build(self):
         self.n_axles = int(self.p["n_axles"])
         self.offsets = np.array([self.p[f"axle{i}.offset"] for i in range(1, self.n_axles + 1)])
         self.irregularity = from_parameters(self.p)
+        self.design = design_from_parameters(self.p)
         self.input_specs = vehicle_inputs() + wheel_force_inputs()
         self.output_specs = track_outputs()
 
@@ -50,7 +54,8 @@ class TrackModel(Model):
         (n_axles, 2 sides) [m, m/s, m/s2]: the elastic motion of the rail heads; ``roll``,
         ``roll_rate`` shape (n_axles,) [rad, rad/s].  The irregularity, its rate (speed times
         slope) and its lateral acceleration (speed^2 times its curvature, by a central
-        difference of the slope over +/- 5 mm) are added here.
+        difference of the slope over +/- 5 mm) are added here, and the design curvature,
+        cant and their rates (speed times d/ds) at each axle.
         """
         speed = u[0]
         x = self.axle_positions(u)
@@ -58,11 +63,15 @@ class TrackModel(Model):
         y = np.zeros((MAX_AXLES, OUTPUTS_PER_AXLE))
         n = self.n_axles
         y[:n, 0] = x
-        # columns 1, 2: curvature and cant stay zero until track design geometry exists
+        curv, cant, curv_slope, cant_slope = self.design.evaluate(x)
+        y[:n, 1] = curv
+        y[:n, 2] = cant
         y[:n, 3] = roll
         y[:n, 4] = roll_rate
         y[:n, 5] = irr_lat
         y[:n, 6] = irr_vert
+        y[:n, 7] = speed * curv_slope
+        y[:n, 8] = speed * cant_slope
         dx = 5e-3
         curvature = (self.irregularity.evaluate(x + dx)[2]
                      - self.irregularity.evaluate(x - dx)[2]) / (2 * dx)
