@@ -291,6 +291,30 @@ def write_report(data: dict, plots: list[str]) -> None:
                         for r in rows if "timed_wall_s" in r) + "). "
             "The seed 001 scenarios use it; `tests/test_coupling.py` checks it on a short run.",
             ""]
+    lines += [
+        "**Reading the table.**",
+        "",
+        "* Order 0 (hold) converges at first order, as it must; it needs H = 1e-5 s for the "
+        "peak guiding force within 2.5 % (Jacobi) or 1.1 % (Gauss-Seidel), and loses "
+        "stability between 2e-5 and 4e-5 s (Jacobi) or 8e-5 and 1.6e-4 s (Gauss-Seidel): "
+        "the wheel-rail contact stiffness crosses the cut.",
+        "* Orders 1 and 2 are far more accurate at the same step, but their observed orders "
+        "are irregular (0.5-1.6): inside the FMUs RK4 runs at H, the lateral errors are "
+        "1e-4 of the peak or less, and the peak is sampled at the recording interval, so "
+        "coupling, integration and sampling errors of similar size mix. Order 2 "
+        "extrapolation goes unstable first (Jacobi at 8e-5 s: +21 %).",
+        "* The implicit solve's error barely falls with H: it is set by the tolerance of "
+        "the interface iteration (rtol 1e-6 on the rail signals) accumulated over the "
+        "steps as much as by H (0.8e-3 to 2.5e-3 of the lateral peak from 1.25e-4 to "
+        "5e-4 s), and its peak guiding force stays within "
+        "0.25 % up to 5e-4 s. At 1e-3 s a wheel unloads spuriously during the second "
+        "flange impact.",
+        "* The fastest accurate runs of the explicit schemes (order 1 at 8e-5 s) are within "
+        "15 % of the implicit solve's wall time but sit at their stability limit (order 1 "
+        "Jacobi fails at 1.6e-4 s); the implicit solve also has the margin of its step "
+        "halving.",
+        "",
+    ]
     lines += [f"![{p}](coupling/{p})" for p in plots] + [""]
     DOC.write_text("\n".join(lines))
 

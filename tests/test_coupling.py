@@ -1,0 +1,57 @@
+"""The default coupling against the monolithic reference on a short run (issue 4, section 2:
+docs/coupling.md sets the default scheme and step; peak guiding force within 1 %)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from master import load_scenario, simulate
+from master.monolithic import simulate_monolithic
+
+from conftest import ROOT
+
+STOP = 0.7  #: [s] through the first flange impact of the 2.1 mm defect case
+SIGNALS = ["bogie.axle1.wheelset.lateral", "bogie.axle1.left.guiding_force",
+           "bogie.axle1.right.guiding_force"]
+
+
+def _scenario(step=None):
+    sc = load_scenario(ROOT / "scenarios" / "y32_defect_2.1mm.toml")
+    sc.simulation.stop_time = STOP
+    sc.output.signals = SIGNALS
+    sc.output.decimation = 1
+    if step is not None:
+        sc.simulation.step = step
+    return sc
+
+
+def _peak(res):
+    return float(np.max(np.maximum(res[SIGNALS[1]], res[SIGNALS[2]])))
+
+
+@pytest.fixture(scope="module")
+def runs(fmu_dir, tmp_path_factory):
+    base = tmp_path_factory.mktemp("coupling")
+    cosim = simulate(_scenario(), base / "cosim")
+    # the reference sampled ten times finer than the co-simulation's step
+    mono = simulate_monolithic(_scenario(_scenario().simulation.step / 10), base / "mono")
+    return cosim, mono
+
+
+def test_default_coupling_keeps_the_peak_guiding_force_within_1_percent(runs):
+    cosim, mono = runs
+    assert cosim.completed and mono.completed
+    assert cosim.stop_reason is None
+    peak_ref = _peak(mono.results)
+    assert peak_ref > 20e3                       # the run reaches the flange
+    assert _peak(cosim.results) == pytest.approx(peak_ref, rel=0.01)
+
+
+def test_default_coupling_follows_the_reference_displacement(runs):
+    cosim, mono = runs
+    t, y = cosim.results.time, cosim.results[SIGNALS[0]]
+    ref = mono.results
+    y_ref = np.interp(t, ref.time, ref[SIGNALS[0]])
+    # docs/coupling.md: the default's largest lateral error is a few 1e-3 of the peak
+    assert np.max(np.abs(y - y_ref)) < 0.01 * np.max(np.abs(ref[SIGNALS[0]]))
