@@ -8,8 +8,11 @@ Three speeds bound the hunting behaviour:
   grid the bogie starts at rest, frame and wheelsets shifted laterally by
   ``initial_lateral`` (just inside the flange clearance), on perfect track; the run either
   settles into the flange cycle (its amplitude and frequency are the branch) or decays.
-  Independent runs from the same state at each speed give the branch a speed run-down
-  would, and run in parallel.  The speed where the branch ends is refined by bisection;
+  Independent runs from the same state at each speed stand in for a speed run-down and run
+  in parallel; they trace the branch as far as that state lies in the cycle's basin of
+  attraction.  Near the fold a continuation from the cycle itself could hold it a little
+  further, so the speed where the branch ends (refined by bisection) is an upper bound of
+  the nonlinear critical speed;
 * the **linear critical speed**: from the eigenvalues (``master.stability``);
 * the **derailment speed**: the lowest speed at which the run from the large-amplitude
   state sets the bogie's derailment indicator, refined by bisection.

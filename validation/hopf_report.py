@@ -54,7 +54,10 @@ def write_report(d: dict) -> None:
         "frame and wheelsets shifted by 0.9 times the flange clearance at every grid speed, "
         "the end of that branch and the onset of derailment by bisection on speed (to 0.25 "
         "m/s), the unstable cycle by bisection on the 18 m defect's amplitude from a centred "
-        "start, the linear critical speed from the eigenvalues. Coupling of these runs: "
+        "start, the linear critical speed from the eigenvalues. Independent runs from one "
+        "large-amplitude state stand in for a run-down in speed (they run in parallel); near "
+        "the fold a continuation from the cycle could hold it a little longer, so our "
+        "nonlinear critical speed is an upper bound. Coupling of these runs: "
         f"{d.get('coupling') or 'as in the scenario'}.",
         "",
         "| speed | Mazilu 2009 | railcosim | difference | within +-15 % |",
