@@ -271,6 +271,17 @@ def pct(ours: float, paper: float) -> str:
     return f"{100 * (ours / paper - 1):+.0f} %"
 
 
+def random_text(fig: dict | None) -> str:
+    """One phrase for a random-alignment run."""
+    if not fig:
+        return "was not run"
+    if fig.get("derailed"):
+        return "derails"
+    n = fig.get("flange_contacts", 0)
+    return f"runs in flange contact ({n} contacts, no derailment)" if n else \
+        "stays off the flange"
+
+
 def write_report(data: dict, plots: list[str]) -> None:
     f = data["figures"]
     lc = f.get("defect_2.1mm", {})
@@ -348,6 +359,10 @@ def write_report(data: dict, plots: list[str]) -> None:
                 ours += f" ({r['stop_reason']})"
             row(f"random alignment, {v} m/s", paper, ours)
 
+    table_v95 = f.get("table_v95", {})
+    t1, t4 = (outcome(table_v95.get(k, {})) for k in ("1.0mm", "4.0mm"))
+    table_verdict = (", so it has no threshold between 1 and 4 mm either"
+                     if t1 != "decays" else "")
     sens = data.get("sensitivity", {})
     vcs = data.get("variant_critical_speed", {})
     sens_rows = []
@@ -398,18 +413,22 @@ def write_report(data: dict, plots: list[str]) -> None:
         "tread whose equivalent conicity rises with the amplitude, which his S78 profile has "
         "and a cone has not. The S78 contact functions are not published; the real profile "
         "pair we do have (S1002 / UIC 60 1:40, last row of the variant table) has a "
-        "conicity that falls with amplitude near the centre (0.37 at 1 mm, 0.18 at 3 mm), so "
-        "every defect from 1 mm on grows into its flange cycle at 95 % of its critical "
-        "speed. We did not invent a profile to produce the paper's threshold.",
+        "conicity that falls with amplitude near the centre (0.37 at 1 mm, 0.18 at 3 mm); at "
+        f"95 % of its own critical speed ({table_v95.get('speed', float('nan')):.2f} m/s) the "
+        f"1 mm defect gives: {t1}; the 4 mm one: {t4}{table_verdict}. We did not invent a "
+        "profile to produce the paper's threshold.",
         "* **Flange normal force and rail acceleration are high** (see the table) while the "
         "guiding force and the cycle amplitude agree within a few per cent: our flange is a "
         "Hertz contact of a straight 70 deg flank on the 13 mm gauge corner against the "
         "paper's 60 kg rail mass, and the impact rings at about 400 Hz (Fig 10 plot); "
         "the paper's bi-contact theory gives a smoother force. Flange contact lasts about "
         "as long as in the paper.",
-        "* **Random alignment at 67 m/s derails** where the paper has limit cycles: 67 m/s is "
-        f"{pct(67.0, vc)} above our linear critical speed, the paper's 67 m/s is 4 % below "
-        "its own.",
+        f"* **Random alignment**: at 67 m/s ({pct(67.0, vc)} from our linear critical speed) "
+        f"ours {random_text(f.get('random_67ms'))}, the paper's flange limit cycles; at 68 m/s "
+        f"ours {random_text(f.get('random_68ms'))} where the paper's derails: our derailment "
+        "speed from a settled flange cycle is 76 m/s (`docs/hopf.md`, the paper's 77 m/s), "
+        "and the paper's random-track derailment at 68 m/s comes from its local defects of "
+        "about 4 mm on a cycle whose tread our cone does not reproduce.",
         "",
         "### Parameters we had to choose",
         "",
@@ -432,7 +451,8 @@ def write_report(data: dict, plots: list[str]) -> None:
         "rolling radius jumps, but the elastic penetration is measured from the table's "
         "contact drop (the change of the minimum gap between the profiles), which stays "
         "continuous, so the co-simulation runs through the jumps. Its flange cycle is "
-        "faster than the cone's and unloads the tread more (see the row).",
+        "faster than the cone's (about 6 Hz) and unloads the tread completely at the "
+        "flange impacts, which the indicator counts as derailment (see the row).",
         "",
         "| variant | linear critical speed [m/s] | 2.1 mm at 66.22 m/s | amplitude [mm] | "
         "frequency [Hz] | peak Y [kN] | peak flange N [kN] | derails |",
@@ -499,6 +519,13 @@ def main() -> None:
             sens_jobs = {label: pool.submit(run_case, f"sens_{k}", BASE.name,
                                             {**defect(2.1e-3), **ov}, args.stop)
                          for k, (label, ov) in enumerate(variants.items())}
+            # the table's own threshold test: 1 mm at 95 % of its linear critical speed
+            table = list(variants)[-1]
+            v95_table = 0.95 * variant_vc[table]
+            table_jobs = {a: pool.submit(run_case, f"table_v95_{a}mm", BASE.name,
+                                         {**defect(a * 1e-3), "bogie": {
+                                             **variants[table]["bogie"], "speed": v95_table}},
+                                         args.stop) for a in (1.0, 4.0)}
         lo, hi, log = threshold(pool, args.stop, v_test)
         cycles = {f"cycle_v95{tag}": pool.submit(run_case, f"cycle_v95{tag}", BASE.name,
                                                  {**defect(a), "bogie": {"speed": v_test}},
@@ -507,6 +534,8 @@ def main() -> None:
         figures.update({k: j.result() for k, j in jobs.items()})
         if not args.quick:
             sensitivity = {k: j.result() for k, j in sens_jobs.items()}
+            figures["table_v95"] = {"speed": v95_table,
+                                    **{f"{a}mm": j.result() for a, j in table_jobs.items()}}
     high = [a for a, grows in log if grows]
     if high:
         name = f"threshold_{min(high) * 1e3:.3f}mm"
