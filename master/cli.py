@@ -6,6 +6,7 @@
     railcosim stability [SCENARIO] [--speeds 40:90:2.5] [--component C] [--vary P=v,v]
     railcosim hopf [SCENARIO] [--speeds 56:80:2] [--stop-time S] [--workers N]
                    [--scheduler ADDRESS]
+    railcosim curving [SCENARIO] --radius R [--cant PHI] [--speed V] [--sweep R1,R2,...]
     railcosim validate
     railcosim info FMU
 
@@ -95,6 +96,21 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", type=Path, default=None, help="output folder")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plot")
 
+    p = sub.add_parser("curving", help="quasi-static curving: the steady state of the "
+                                       "scenario's bogie on a constant curve")
+    p.add_argument("scenario", nargs="?", type=Path, default=None)
+    p.add_argument("--radius", type=float, default=None,
+                   help="curve radius [m], + curving left (default: the scenario's design)")
+    p.add_argument("--cant", type=float, default=0.0, help="cant angle [rad], + left rail up")
+    p.add_argument("--speed", type=float, default=None, help="speed [m/s] (default: the "
+                                                             "scenario's)")
+    p.add_argument("--sweep", default=None,
+                   help="radii [m] to solve in turn: start:stop:step or r1,r2,... (writes a "
+                        "plot against the radius)")
+    p.add_argument("--component", default="bogie")
+    p.add_argument("--track", default="track")
+    p.add_argument("--out", type=Path, default=None, help="output folder")
+
     sub.add_parser("validate", help="fmpy validation of every built FMU")
 
     p = sub.add_parser("info", help="variables, units and descriptions of an FMU")
@@ -105,7 +121,7 @@ def main(argv: list[str] | None = None) -> int:
                         format="%(message)s", stream=sys.stderr)
     try:
         return {"build": _build, "run": _run, "stability": _stability, "hopf": _hopf,
-                "validate": _validate, "info": _info}[args.command](args)
+                "curving": _curving, "validate": _validate, "info": _info}[args.command](args)
     except CosimError as err:
         print(f"railcosim {args.command}: {err}", file=sys.stderr)
         return 2
@@ -244,6 +260,45 @@ def _hopf(args) -> int:
     for path in files:
         print(f"wrote {path}")
     return 0
+
+
+def _curving(args) -> int:
+    from . import curving
+    from .scenario import Scenario
+    from .stability import parse_range
+
+    scenario = Scenario.from_file(args.scenario or DEFAULT_SCENARIO)
+    if args.sweep:
+        radii = parse_range(args.sweep)
+    elif args.radius is not None:
+        radii = [args.radius]
+    else:
+        radii = [curving.scenario_radius(scenario, args.track)]
+    results = [curving.solve(scenario, r, args.cant, args.speed, args.component, args.track)
+               for r in radii]
+    out_dir = Path(args.out or Path("results") / scenario.name / "curving")
+    files = curving.write(results, out_dir)
+    if len(results) > 1:
+        files.append(curving.plot(results, out_dir / "curving.png"))
+    for r in results:
+        print(f"R = {r.radius_m:g} m, cant {r.cant_rad:g} rad, V = {r.speed_m_s:g} m/s: "
+              f"uncompensated {r.uncompensated_acceleration_m_s2:.3f} m/s2, curving "
+              f"resistance {r.curving_resistance_N:.0f} N, kinematic line "
+              f"{1e3 * r.kinematic_lateral_m:.2f} mm{'' if r.converged else ', NOT CONVERGED'}")
+        print(f"  {'axle':>4} {'y [mm]':>8} {'attack [mrad]':>13} {'Y left [kN]':>11} "
+              f"{'Y right [kN]':>12} {'flange [kN]':>11} {'Y/Q max':>7} {'/Nadal':>6} "
+              f"{'sum Y [kN]':>10} {'Prud.':>6}")
+        for w in r.wheelsets:
+            flange = max(w.left["flange_normal_force"], w.right["flange_normal_force"])
+            yq = max(w.left["y_over_q"], w.right["y_over_q"])
+            nadal = max(w.left["nadal_ratio"], w.right["nadal_ratio"])
+            print(f"  {w.axle:>4} {1e3 * w.lateral_m:8.3f} {1e3 * w.angle_of_attack_rad:13.3f} "
+                  f"{w.left['guiding_force'] / 1e3:11.2f} {w.right['guiding_force'] / 1e3:12.2f}"
+                  f" {flange / 1e3:11.2f} {yq:7.3f} {nadal:6.3f} {w.sum_guiding_N / 1e3:10.2f}"
+                  f" {w.prudhomme_limit_N / 1e3:6.1f}")
+    for path in files:
+        print(f"wrote {path}")
+    return 0 if all(r.converged for r in results) else 1
 
 
 def _validate(args) -> int:

@@ -12,9 +12,12 @@ Per wheel (side s = +1 left, -1 right) and per contact point (tread, flange):
   the flange face, delta_f = (shift - clearance) sin(delta_f).  The two are separate points,
   so the bi-contact (tread unloading while the flange is loaded) appears by itself;
 * creepages from the wheelset kinematics relative to the rail, in the contact plane,
-  xi_x = (V + x' - s e yaw' - r (V/r0 + beta'))/V,
+  xi_x = (V (1 - s e k) + x' - s e yaw' - r (V/r0 + beta'))/V,
   xi_y = ((y' - V yaw + r roll' - y_rail') cos d + s (z' + s e roll' - z_rail') sin d)/V,
-  spin = (yaw' cos d - s (V/r0 + beta') sin d)/V;
+  spin = ((yaw' + V k) cos d - s (V/r0 + beta') sin d)/V,
+  with k the design curvature at the axle (0 on straight track): the wheel on the inside of
+  a curve rolls the shorter rail (Dumitru et al., eq 5: the e/R term) and the track frame
+  yaws at V k (yaw is measured from the local track direction);
 * Kalker coefficients from the Hertz ellipse, saturated by Mazilu 2009 eq 18 (default) or
   Johnson-Vermeulen (Bettaieb 2012);
 * the force of the rail on the wheel, track frame: X = Tx, Y = -s N sin d + Ty cos d,
@@ -139,8 +142,10 @@ class WheelRailContact:
             self._data[:, 0] = self._data_factor * np.array(tread.contact)
             self._point_data = ContactData(*self._data)   # (a copied model shares no views)
 
-    def _points(self, wheels: np.ndarray, rails: np.ndarray, speed: float):
-        """Forces and creepages at both contact points of every wheel, (2, n_wheels) each."""
+    def _points(self, wheels: np.ndarray, rails: np.ndarray, speed: float,
+                curvature: np.ndarray | None = None):
+        """Forces and creepages at both contact points of every wheel, (2, n_wheels) each;
+        ``curvature`` [1/m] per wheel (None: straight track)."""
         s = self._s
         v_ref = max(speed, 0.1)
         _, y, z, roll, yaw, vx, vy, vz, vroll, vyaw, spin = wheels.take(self._both, axis=1)
@@ -163,6 +168,10 @@ class WheelRailContact:
         # creepages
         omega = speed / self.r0 + spin
         vx_base = speed + vx - self._se * vyaw
+        if curvature is not None:
+            track_yaw_rate = speed * curvature[self._both]       # V k, both points
+            vx_base = vx_base - self._se * track_yaw_rate         # V (1 - s e k)
+            vyaw = vyaw + track_yaw_rate
         v_lat = vy - speed * yaw - rail_vy
         v_vert = vz + self._se * vroll - rail_vz
         xi_x = (vx_base - radius * omega) / v_ref
@@ -186,20 +195,23 @@ class WheelRailContact:
                                 self._minus_se_wheel * tx))
         return generalised, spin_torque
 
-    def wheel_loads(self, wheels: np.ndarray, rails: np.ndarray,
-                    speed: float) -> tuple[np.ndarray, np.ndarray]:
+    def wheel_loads(self, wheels: np.ndarray, rails: np.ndarray, speed: float,
+                    curvature: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """What the equations of motion need: per wheel, the (5, n_wheels) forces and moments
         on its wheelset (rows x, y, z [N], roll, yaw [N.m]) and the spin torque [N.m].
 
         ``wheels`` (11, n_wheels) has the rows ``WHEEL_ROWS``, ``rails`` (5, n_wheels) the
-        rows ``RAIL_ROWS``; ``speed`` [m/s] is the running speed V.
+        rows ``RAIL_ROWS``; ``speed`` [m/s] is the running speed V; ``curvature`` [1/m] the
+        design curvature at each wheel (None: straight track).
         """
-        tx, fy, fz, *_ = self._points(wheels, rails, speed)
+        tx, fy, fz, *_ = self._points(wheels, rails, speed, curvature)
         return self._wheel_loads(tx, fy, fz)
 
-    def evaluate(self, wheels: np.ndarray, rails: np.ndarray, speed: float) -> ContactResult:
+    def evaluate(self, wheels: np.ndarray, rails: np.ndarray, speed: float,
+                 curvature: np.ndarray | None = None) -> ContactResult:
         """Forces and diagnostics of every wheel (arguments as for :meth:`wheel_loads`)."""
-        tx, fy, fz, normal, xi_x, xi_y, xi_sp, r_t = self._points(wheels, rails, speed)
+        tx, fy, fz, normal, xi_x, xi_y, xi_sp, r_t = self._points(wheels, rails, speed,
+                                                                  curvature)
         generalised, spin_torque = self._wheel_loads(tx, fy, fz)
         fy, fz = generalised[1], generalised[2]
         n_t, n_f = normal

@@ -126,6 +126,9 @@ class BogieInterface:
         self._rail_index = np.array([rail + k for k in range(len(RAIL_INPUTS))]
                                     + [axle + 2 * len(RAIL_INPUTS)])   # + track_roll
         self._drive_index = self._drive_start + np.repeat(np.arange(nw), 2)
+        first = np.arange(nw) * per_axle_in + 2 * len(RAIL_INPUTS)
+        self._curvature_index = first + 1
+        self._cant_index = first + 2
         self._output_index = self._output_gather()
         assert self._output_index.size == len(self.output_specs)
 
@@ -160,6 +163,14 @@ class BogieInterface:
         and the track roll of its axle, the rows of a (5, n_wheels) array (``RAIL_ROWS`` of
         ``contact_forces``)."""
         return u[self._rail_index]
+
+    def curvature(self, u: np.ndarray) -> np.ndarray:
+        """Design curvature [1/m] at each axle (+: curving left)."""
+        return u[self._curvature_index]
+
+    def cant(self, u: np.ndarray) -> np.ndarray:
+        """Design cant [rad] at each axle (+: left rail higher)."""
+        return u[self._cant_index]
 
     def frame_loads(self, u: np.ndarray) -> np.ndarray:
         return u[self._frame_start:self._frame_start + len(FRAME_INPUTS)]

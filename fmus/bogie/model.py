@@ -16,6 +16,15 @@ infinite contact stiffness, and the normal forces (and the tread unloading while
 is loaded, the bi-contact) follow from the penetration of each wheel into its rail, whose
 position comes from the track.
 
+In a curve (design curvature k and cant phi at each axle, from the track) the coordinates
+stay measured from the local track: the primary suspension sees each wheelset's local track
+turned by k x_i and shifted by k x_i^2 / 2 against the frame's; the creepages get the
+kinematic terms of the curve (``contact_forces``); every body feels the uncompensated
+lateral acceleration a = V^2 k cos(phi) + g sin(phi) (Bettaieb 2012, eq 2), the frame with
+its own mass plus ``static.carried_lateral_share`` of the dead load it carries; the
+gyroscopic roll moment includes the track's yaw rate V k.  The rates of k and phi (a
+transition) are not inputs: their small inertial and damping terms are neglected.
+
 Derailment indicator: a wheel unloaded (its tread normal force below
 ``derailment.unload_fraction`` of the static wheel load, Mazilu 2009's criterion), or a
 wheel's Y/Q, averaged over the running length ``derailment.y_over_q_length`` (2 m, as EN 14363
@@ -37,6 +46,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..common.model import Model, Parameter, ParameterError, Variable
+from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
 from .interface import BogieInterface
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
@@ -98,6 +108,15 @@ class BogieModel(Model):
         self._axle_loads[:, WHEELSET_DOF.index("z")] = self.contact.axle_load
         self._axle_loads = self._axle_loads.reshape(-1)
         self._static_z = self._static_wheelset_z()   # wheelset z at equilibrium [m]
+        # curving: indices of the wheelsets' lateral and yaw coordinates and roll, lateral
+        # masses feeling the uncompensated acceleration (frame with its carried share)
+        ws = N_FRAME + N_WS * np.arange(nw)
+        self._ws_lat, self._ws_roll = ws + WHEELSET_DOF.index("y"), ws + WHEELSET_DOF.index("roll")
+        self._ws_yaw = ws + WHEELSET_DOF.index("yaw")
+        carried = nw * (self.contact.axle_load / GRAVITY - p["wheelset.mass"])
+        self._frame_lateral_mass = p["frame.mass"] + p["static.carried_lateral_share"] * max(
+            carried - p["frame.mass"], 0.0)
+        self._gyro = p["wheelset.spin_inertia"] * self.speed / p["contact.rolling_radius"]
         # the equilibrium about which the linear forces act (wheelset z at the static
         # penetration)
         self.equilibrium = np.zeros(2 * self.n_q + self.n_mean)
@@ -172,6 +191,9 @@ class BogieModel(Model):
             (p["primary.damping_x"], p["primary.damping_y"], p["primary.damping_z"]))
         k_mat[:n_susp, :n_susp] = ks
         c_mat[:n_susp, :n_susp] = cs
+        fx = FRAME_DOF.index("x")                # the drawbar of a bogie running alone
+        k_mat[fx, fx] += p["frame.drawbar_stiffness"]
+        c_mat[fx, fx] += p["frame.drawbar_damping"]
         kt, ct = p["axle.torsional_stiffness"], p["axle.torsional_damping"]
         gyro = p["wheelset.spin_inertia"] * self.speed / p["contact.rolling_radius"]
         for i in range(nw):
@@ -210,19 +232,31 @@ class BogieModel(Model):
         """Accelerations and, with ``diagnostics``, the ContactResult (else None)."""
         io = self.io
         wheels, rails = x[self._iwheels], io.rails(u)
+        kappa, cant = io.curvature(u), io.cant(u)
+        curved = bool(kappa.any() or cant.any())
+        k_wheel = np.repeat(kappa, 2) if curved else None
         if diagnostics:
-            wheel = self.contact.evaluate(wheels, rails, self.speed)
+            wheel = self.contact.evaluate(wheels, rails, self.speed, k_wheel)
             forces, spin_torque = wheel.wheelset_forces.T, wheel.spin_torque
         else:
             wheel = None
-            forces, spin_torque = self.contact.wheel_loads(wheels, rails, self.speed)
+            forces, spin_torque = self.contact.wheel_loads(wheels, rails, self.speed, k_wheel)
         # generalised forces: frame loads; per wheelset the sum over its two wheels of
         # x, y, z, roll, yaw, minus the static load; the wheels' spin torques
         per_ws = self._sum_wheels @ forces.reshape(-1) - self._axle_loads
         gen = np.concatenate((io.frame_loads(u), per_ws,
                               spin_torque + io.wheel_drive_torques(u)))
         nqv = 2 * self.n_q
-        acc = self._linear @ (x[:nqv] - self.equilibrium[:nqv]) + gen / self._mass
+        q = x[:nqv] - self.equilibrium[:nqv]
+        if curved:
+            q = q.copy()
+            q[self._ws_lat] += 0.5 * kappa * self.x_axles ** 2   # local track vs frame's
+            q[self._ws_yaw] += kappa * self.x_axles
+            a_nc = self.speed ** 2 * kappa * np.cos(cant) + GRAVITY * np.sin(cant)
+            gen[FRAME_DOF.index("y")] -= self._frame_lateral_mass * a_nc.mean()
+            gen[self._ws_lat] -= self.p["wheelset.mass"] * a_nc
+            gen[self._ws_roll] += self._gyro * self.speed * kappa
+        acc = self._linear @ q + gen / self._mass
         if diagnostics:
             return acc, wheel
         return acc, self.contact.y_over_q(forces)

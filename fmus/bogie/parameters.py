@@ -102,6 +102,19 @@ def bogie_parameters(n_wheelsets: int, positions: tuple[float, ...]) -> tuple[Pa
         Parameter("contact.creep_factor", 1.0, "1",
                   "Factor on the Kalker creep coefficients (1 = Kalker's theory)", low=0.01,
                   high=2.0),
+        Parameter("frame.drawbar_stiffness", 0.0, "N/m",
+                  "Longitudinal spring from the frame to a point running at the speed V (the "
+                  "pull of a car body on a bogie running alone: it holds the speed against "
+                  "the curving resistance); 0 = none", low=0.0, high=1e9),
+        Parameter("frame.drawbar_damping", 0.0, "N.s/m",
+                  "Longitudinal damper in parallel with frame.drawbar_stiffness", low=0.0,
+                  high=1e9),
+        Parameter("static.carried_lateral_share", 1.0, "1",
+                  "Share of the dead load carried by the frame (everything above the wheelsets "
+                  "that makes the static axle loads) that feels the uncompensated lateral "
+                  "acceleration of a curve on the frame: 1 for a bogie running alone, 0 when a "
+                  "car body FMU supplies those forces (then only the frame's own mass does)",
+                  low=0.0, high=1.0),
         Parameter("derailment.y_over_q_length", 2.0, "m",
                   "Running length over which Y/Q is averaged before the derailment indicator "
                   "compares it with the Nadal limit: a first-order lag of time constant "

@@ -6,6 +6,8 @@ every component speaks SI and the master can check units across a connection.
 
 from __future__ import annotations
 
+GRAVITY = 9.80665  #: standard acceleration of gravity g_n [m/s2], used by every model
+
 #: unit -> exponents of the SI base units (kg, m, s, rad); factor is always 1 (pure SI).
 UNITS: dict[str, dict[str, int]] = {
     "1": {},

@@ -1,0 +1,93 @@
+"""Quasi-static curving (master.curving, `railcosim curving`) and a co-simulation through a
+transition into the same curve (issue 6, sections 2-3)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from master import load_scenario, simulate
+from master.cli import main
+from master.curving import solve
+from fmus.common.units import GRAVITY
+
+from conftest import ROOT
+
+SCENARIO = ROOT / "scenarios" / "y32_curve_1600m.toml"
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return load_scenario(SCENARIO)
+
+
+@pytest.fixture(scope="module")
+def left_1600(scenario):
+    return solve(scenario, 1600.0)
+
+
+def _lateral_mass(sc) -> float:
+    # the bogie alone carries its dead load: everything that makes the static axle loads
+    return 2 * 110e3 / GRAVITY
+
+
+def test_converges(left_1600):
+    assert left_1600.converged and left_1600.residual < 1e-6
+
+
+def test_lateral_equilibrium_of_the_whole_bogie(scenario, left_1600):
+    # the wheels push the rails outwards with the uncompensated lateral force of all the mass
+    total = sum(w.sum_guiding_N for w in left_1600.wheelsets)
+    a_nc = 20.0 ** 2 / 1600.0
+    assert left_1600.uncompensated_acceleration_m_s2 == pytest.approx(a_nc)
+    assert total == pytest.approx(-_lateral_mass(scenario) * a_nc, rel=2e-3)
+
+
+def test_wheelsets_run_outwards_and_a_right_curve_mirrors(scenario, left_1600):
+    right = solve(scenario, -1600.0)
+    for wl, wr in zip(left_1600.wheelsets, right.wheelsets):
+        assert wl.lateral_m < 0.0                  # outwards: -y in a left curve
+        assert wr.lateral_m == pytest.approx(-wl.lateral_m, rel=1e-6)
+        assert wr.angle_of_attack_rad == pytest.approx(-wl.angle_of_attack_rad, rel=1e-6)
+    # the leading wheelset attacks the outer rail, the trailing one points inwards
+    assert left_1600.wheelsets[0].angle_of_attack_rad < 0.0 < \
+        left_1600.wheelsets[1].angle_of_attack_rad
+
+
+def test_balanced_cant_removes_the_net_lateral_force(scenario):
+    cant = -math.atan(20.0 ** 2 / 1600.0 / GRAVITY)   # right rail up in a left curve
+    res = solve(scenario, 1600.0, cant)
+    assert abs(res.uncompensated_acceleration_m_s2) < 1e-12
+    assert abs(sum(w.sum_guiding_N for w in res.wheelsets)) < 5.0      # [N]
+
+
+def test_cosimulation_through_the_transition_settles_to_the_quasi_static_state(
+        fmu_dir, tmp_path, scenario, left_1600):
+    run = simulate(scenario, tmp_path)
+    assert run.completed and run.stop_reason is None
+    res = run.results
+    last = res.time > res.time[-1] - 0.5
+    for i, ws in enumerate(left_1600.wheelsets, start=1):
+        y = np.mean(res[f"bogie.axle{i}.wheelset.lateral"][last])
+        attack = np.mean(res[f"bogie.axle{i}.wheelset.yaw"][last])
+        assert y == pytest.approx(ws.lateral_m, rel=0.02)
+        assert attack == pytest.approx(ws.angle_of_attack_rad, rel=0.02)
+    y_left = np.mean(res["bogie.axle1.left.guiding_force"][last])
+    assert y_left == pytest.approx(left_1600.wheelsets[0].left["guiding_force"], rel=0.02)
+
+
+def test_cli_writes_a_sweep(tmp_path, capsys):
+    code = main(["curving", str(SCENARIO), "--sweep", "1200,2400", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "R = 1200 m" in out and "R = 2400 m" in out
+    for name in ("curving.csv", "curving.json", "curving.png"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+def test_cli_bad_radius_is_one_line_and_exit_2(tmp_path, capsys):
+    code = main(["curving", str(SCENARIO), "--radius", "0.5", "--out", str(tmp_path)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "radius = 0.5 m" in err and "\n" not in err
