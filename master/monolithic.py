@@ -150,11 +150,12 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
     ``master.run.simulate`` (same columns, same communication points, same decimation).
 
     The default is DOP853 (explicit, 8th order): on the Y32 bogie on the elastic track,
-    1 s of the 2.1 mm defect case at rtol 1e-8, atol 1e-10 took 12.6 s and 32 750
-    right-hand sides, against 91 s (LSODA) and 100 s (Radau, finite-difference Jacobian)
-    for the same answer (docs/coupling.md): the fastest contact modes (~4 kHz) are
-    resolved at the steps the accuracy asks for anyway, so a stiff method buys nothing
-    there.  ``method = "Radau"`` or ``"BDF"`` is there for stiffer models.
+    0.5 s of the 2.1 mm defect case at rtol 1e-8, atol 1e-10 took 7.5 s and 15 629
+    right-hand sides, against 20.8 s (LSODA) and 20.5 s (Radau, finite-difference
+    Jacobian) for the same peak displacement to 7 digits
+    (``python benchmarks/monolithic_solvers.py --stop 0.5``): the fastest contact modes
+    (~4 kHz) are resolved at the steps the accuracy asks for anyway, so a stiff method buys
+    nothing there.  ``method = "Radau"`` or ``"BDF"`` is there for stiffer models.
 
     Returns a ``RunResult``.  Stop conditions are checked on the recorded points: the results
     end at the first point where one holds.
