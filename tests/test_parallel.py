@@ -30,3 +30,19 @@ def test_a_failing_job_keeps_the_others():
 def test_bad_worker_count_is_refused():
     with pytest.raises(ScenarioError, match="workers = 0"):
         run_parallel(_square_and_fail, {"a": {"x": 1}}, workers=0, progress=False)
+
+
+def test_an_existing_cluster_by_address():
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        out = run_parallel(_square_and_fail, {"a": {"x": 4}}, scheduler=cluster.scheduler_address,
+                           progress=False)
+    assert out == {"a": 16}
+
+
+def test_unreachable_scheduler_is_a_clear_error():
+    with pytest.raises(ScenarioError, match="scheduler 'tcp://127.0.0.1:9': cannot connect"):
+        run_parallel(_square_and_fail, {"a": {"x": 1}}, scheduler="tcp://127.0.0.1:9",
+                     progress=False)
