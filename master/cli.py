@@ -50,7 +50,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--monolithic", action="store_true",
                    help="reference run: the same models in one ODE, a scipy solver at tight "
-                        "tolerances (DOP853, rtol 1e-8), no FMUs")
+                        "tolerances (rtol 1e-8), no FMUs")
+    p.add_argument("--method", default="DOP853",
+                   choices=["DOP853", "Radau", "BDF", "LSODA", "RK45"],
+                   help="scipy solver of --monolithic (default DOP853; Radau, BDF and LSODA "
+                        "are the stiff ones)")
 
     p = sub.add_parser("stability", help="eigenvalues against speed and the linear critical "
                                          "speed of a scenario's assembled models")
@@ -157,7 +161,7 @@ def _run(args) -> int:
         if args.monolithic:
             from .monolithic import simulate_monolithic
 
-            run = simulate_monolithic(scenario, out_dir)
+            run = simulate_monolithic(scenario, out_dir, method=args.method)
         else:
             run = simulate(scenario, out_dir, fmu_dir=args.fmu_dir, progress=progress)
     summary = summarise(run, scenario.name)

@@ -95,6 +95,11 @@ def test_run_monolithic_writes_the_same_files(fmu_dir, tmp_path):
     assert railcosim("run", "--stop-time", "0.05", "--no-plots", "--out", co).returncode == 0
     mono_header = (out / "results.csv").read_text().splitlines()[0]
     assert mono_header == (co / "results.csv").read_text().splitlines()[0]
+    stiff = tmp_path / "radau"
+    r = railcosim("run", "--stop-time", "0.02", "--monolithic", "--method", "Radau",
+                  "--no-plots", "--out", stiff)
+    assert r.returncode == 0, r.stderr
+    assert (stiff / "results.csv").stat().st_size > 0
 
 
 def test_stability_on_the_default_scenario(tmp_path):
