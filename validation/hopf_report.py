@@ -1,7 +1,7 @@
 """Hopf diagram report: runs ``railcosim hopf`` on the default scenario and writes
 ``docs/hopf.md`` and ``docs/hopf/hopf.png`` with Mazilu 2009's three speeds beside ours.
 
-    python validation/hopf_report.py [--workers N] [--scheduler ADDRESS]   # ~25 min, 2 cores
+    python validation/hopf_report.py [--workers N] [--scheduler ADDRESS]   # ~15 min, 2 cores
     python validation/hopf_report.py --report-only     # from results/hopf/hopf.json
 
 The diagram settings are those of ``railcosim hopf`` with ``--speeds 56:90:2
