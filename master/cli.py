@@ -7,6 +7,7 @@
     railcosim hopf [SCENARIO] [--speeds 56:80:2] [--stop-time S] [--workers N]
                    [--scheduler ADDRESS]
     railcosim curving [SCENARIO] --radius R [--cant PHI] [--speed V] [--sweep R1,R2,...]
+                      [--vary PARAMETER=v1,v2,...]
     railcosim validate
     railcosim info FMU
 
@@ -111,6 +112,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--sweep", default=None,
                    help="radii [m] to solve in turn: start:stop:step or r1,r2,... (writes a "
                         "plot against the radius)")
+    p.add_argument("--vary", default=None, metavar="PARAMETER=v1,v2,...",
+                   help="sweep a bogie parameter (e.g. primary.stiffness_x, contact.conicity) "
+                        "or speed at the given radius")
     p.add_argument("--component", default="bogie")
     p.add_argument("--track", default="track")
     p.add_argument("--out", type=Path, default=None, help="output folder")
@@ -278,13 +282,28 @@ def _curving(args) -> int:
         radii = [args.radius]
     else:
         radii = [curving.scenario_radius(scenario, args.track)]
-    results = [curving.solve(scenario, r, args.cant, args.speed, args.component, args.track)
-               for r in radii]
+    if args.vary:
+        if args.sweep:
+            raise ValueError("--vary and --sweep: sweep one thing at a time")
+        from .stability import parse_variation
+        name, values = parse_variation(args.vary)
+        results = []
+        for v in values:
+            speed, over = (v, None) if name == "speed" else (args.speed, {name: v})
+            r = curving.solve(scenario, radii[0], args.cant, speed, args.component,
+                              args.track, overrides=over)
+            r.varied, r.value = name, v
+            results.append(r)
+    else:
+        results = [curving.solve(scenario, r, args.cant, args.speed, args.component,
+                                 args.track) for r in radii]
     out_dir = Path(args.out or Path("results") / scenario.name / "curving")
     files = curving.write(results, out_dir)
     if len(results) > 1:
         files.append(curving.plot(results, out_dir / "curving.png"))
     for r in results:
+        if r.varied:
+            print(f"{r.varied} = {r.value:g}:")
         print(f"R = {r.radius_m:g} m, cant {r.cant_rad:g} rad, V = {r.speed_m_s:g} m/s: "
               f"uncompensated {r.uncompensated_acceleration_m_s2:.3f} m/s2, curving "
               f"resistance {r.curving_resistance_N:.0f} N, kinematic line "

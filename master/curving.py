@@ -63,6 +63,8 @@ class CurvingResult:
     curving_resistance_N: float  #: longitudinal pull on the frame that holds the speed
     residual: float
     converged: bool
+    varied: str = ""  #: name of the bogie parameter a sweep varies ("" for none)
+    value: float = math.nan  #: its value in this solution
 
 
 def _curved(scenario: Scenario, radius: float, cant: float, speed: float | None,
@@ -88,14 +90,16 @@ def _curved(scenario: Scenario, radius: float, cant: float, speed: float | None,
 
 
 def solve(scenario: Scenario, radius: float, cant: float = 0.0, speed: float | None = None,
-          component: str = "bogie", track: str = "track",
-          relax_time: float = 5.0) -> CurvingResult:
+          component: str = "bogie", track: str = "track", relax_time: float = 5.0,
+          overrides: dict | None = None) -> CurvingResult:
     """The quasi-static state on a curve of ``radius`` [m] and ``cant`` [rad] at ``speed``
     [m/s] (default: the scenario's), module docstring; ``relax_time`` [s] bounds the
     dynamic run that gives Newton its starting point."""
     from scipy.optimize import root
 
     sc = _curved(scenario, radius, cant, speed, component, track)
+    if overrides:
+        sc.component(component).parameters.update(overrides)
     asm = Assembly.from_scenario(sc)
     names = asm.names
     b = names.index(component)
@@ -242,14 +246,16 @@ def write(results: list[CurvingResult], out_dir: Path) -> list[Path]:
     files = [out_dir / "curving.csv", out_dir / "curving.json"]
     with open(files[0], "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["radius [m]", "cant [rad]", "speed [m/s]", "axle [1]", "lateral [m]",
+        w.writerow(["varied parameter", "value", "radius [m]", "cant [rad]", "speed [m/s]",
+                    "axle [1]", "lateral [m]",
                     "angle of attack [rad]", "Y left [N]", "Y right [N]", "Y/Q left [1]",
                     "Y/Q right [1]", "Nadal ratio max [1]", "flange force left [N]",
                     "flange force right [N]", "sum Y [N]", "Prud'homme limit [N]",
                     "residual [m/s2]"])
         for r in results:
             for ws in r.wheelsets:
-                w.writerow([r.radius_m, r.cant_rad, r.speed_m_s, ws.axle, ws.lateral_m,
+                w.writerow([r.varied, r.value, r.radius_m, r.cant_rad, r.speed_m_s,
+                            ws.axle, ws.lateral_m,
                             ws.angle_of_attack_rad, ws.left["guiding_force"],
                             ws.right["guiding_force"], ws.left["y_over_q"],
                             ws.right["y_over_q"],
@@ -274,12 +280,15 @@ def scenario_radius(scenario: Scenario, track: str = "track") -> float:
 
 
 def plot(results: list[CurvingResult], path: Path) -> Path:
-    """Lateral displacement, angle of attack and guiding forces against the radius."""
+    """Lateral displacement, angle of attack and guiding forces against the radius (or the
+    parameter a sweep varies)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    radii = [r.radius_m for r in results]
+    varied = results[0].varied
+    radii = [r.value if varied else r.radius_m for r in results]
+    xlabel = varied if varied else "curve radius [m]"
     fig, axes = plt.subplots(1, 3, figsize=(13, 4))
     for i in range(len(results[0].wheelsets)):
         ws = [r.wheelsets[i] for r in results]
@@ -291,7 +300,7 @@ def plot(results: list[CurvingResult], path: Path) -> Path:
                  label="Prud'homme limit")
     for ax, lab in zip(axes, ("lateral displacement [mm]", "angle of attack [mrad]",
                               "guiding force [kN]")):
-        ax.set_xlabel("curve radius [m]")
+        ax.set_xlabel(xlabel)
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)

@@ -91,3 +91,22 @@ def test_cli_bad_radius_is_one_line_and_exit_2(tmp_path, capsys):
     code = main(["curving", str(SCENARIO), "--radius", "0.5", "--out", str(tmp_path)])
     err = capsys.readouterr().err.strip()
     assert code == 2 and "radius = 0.5 m" in err and "\n" not in err
+
+
+def test_softer_longitudinal_guidance_steers_the_leading_wheelset(scenario):
+    # a softer primary k_x lets the wheelsets yaw towards the radial position: the leading
+    # wheelset's angle of attack falls (the trend of Bettaieb 2012's Kx study)
+    stiff = solve(scenario, 800.0, overrides={"primary.stiffness_x": 4e7})
+    soft = solve(scenario, 800.0, overrides={"primary.stiffness_x": 1e7})
+    assert abs(soft.wheelsets[0].angle_of_attack_rad) < \
+        0.6 * abs(stiff.wheelsets[0].angle_of_attack_rad)
+
+
+def test_cli_varies_a_parameter(tmp_path, capsys):
+    code = main(["curving", str(SCENARIO), "--radius", "1600", "--vary", "speed=10,20",
+                 "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "speed = 10:" in out and "V = 20 m/s" in out
+    rows = (tmp_path / "curving.csv").read_text().splitlines()
+    assert rows[1].startswith("speed,10.0,") and len(rows) == 5      # 2 values x 2 axles
