@@ -23,8 +23,11 @@ def summarise(run: RunResult, scenario_name: str) -> dict:
                          "final": float(v[-1])}
     from .hunting import hunting_summary
 
+    from .track_loading import track_loading_summary
+
     components = sorted({n.split(".")[0] for n in res.names[1:]})
     hunting = {c: h for c in components if (h := hunting_summary(res, c))}
+    loading = {c: t for c in components if (t := track_loading_summary(res, c))}
     return {
         "scenario": scenario_name,
         "completed": run.completed,
@@ -40,6 +43,7 @@ def summarise(run: RunResult, scenario_name: str) -> dict:
         "real_time_factor": run.real_time_factor,
         "results_csv": str(run.csv_path),
         "hunting": hunting,
+        "track_loading": loading,
         "signals": signals,
     }
 

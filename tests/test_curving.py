@@ -11,6 +11,7 @@ import pytest
 from master import load_scenario, simulate
 from master.cli import main
 from master.curving import solve
+from master.track_loading import _sliding_mean, track_loading_summary
 from fmus.common.units import GRAVITY
 
 from conftest import ROOT
@@ -76,6 +77,21 @@ def test_cosimulation_through_the_transition_settles_to_the_quasi_static_state(
         assert attack == pytest.approx(ws.angle_of_attack_rad, rel=0.02)
     y_left = np.mean(res["bogie.axle1.left.guiding_force"][last])
     assert y_left == pytest.approx(left_1600.wheelsets[0].left["guiding_force"], rel=0.02)
+    # the run's summary figures: Sigma Y over 2 m against Prud'homme's limit
+    loading = track_loading_summary(res, "bogie")
+    for i, ws in enumerate(left_1600.wheelsets, start=1):
+        axle = loading[f"axle{i}"]
+        assert axle["prudhomme_limit_N"] == pytest.approx(1e3 * (10 + 110 / 3), rel=1e-3)
+        assert axle["max_abs_sum_Y_2m_N"] >= 0.98 * abs(ws.sum_guiding_N)
+        assert axle["sum_Y_over_prudhomme"] == pytest.approx(
+            axle["max_abs_sum_Y_2m_N"] / axle["prudhomme_limit_N"])
+
+
+def test_sliding_mean_over_a_window():
+    t = np.linspace(0.0, 1.0, 1001)
+    np.testing.assert_allclose(_sliding_mean(t, np.full_like(t, 3.0), 0.1), 3.0)
+    ramp = _sliding_mean(t, 2.0 * t, 0.1)
+    np.testing.assert_allclose(ramp[t >= 0.1], 2.0 * (t[t >= 0.1] - 0.05), atol=1e-12)
 
 
 def test_cli_writes_a_sweep(tmp_path, capsys):
