@@ -160,6 +160,11 @@ def is_unstable_cycle(u: dict) -> bool:
     return above_outcome(u) == "cycle"
 
 
+def _first(outcomes: list[str], test) -> int | None:
+    """Index of the first grid outcome that passes ``test`` (None if none does)."""
+    return next((k for k, o in enumerate(outcomes) if test(o)), None)
+
+
 def _alive(outcome: str) -> bool:
     """The motion does not die out (``bisect_speed`` with ``above = "alive"``)."""
     return outcome in ("cycle", "derails")
@@ -281,26 +286,19 @@ def trace(scenario: Scenario, settings: HopfSettings, out_dir: Path,
     # 2. bisections: where the branch ends, where derailment starts, the unstable cycle
     jobs = {}
     outcomes = [r["outcome"] for r in stable]
-    first_alive = next((k for k, o in enumerate(outcomes) if o != "decays"), None)
-    if first_alive is None:
-        diagram.notes.append("no flange cycle on the speed grid: raise the speeds")
-    elif first_alive == 0:
-        diagram.notes.append("the cycle exists at the lowest grid speed: lower the speeds")
-    else:
-        jobs["nonlinear"] = {"function": bisect_speed, "scenario": scenario,
-                             "settings": settings, "low": settings.speeds[first_alive - 1],
-                             "high": settings.speeds[first_alive], "above": "alive",
-                             "initial": initial, "out_dir": runs_dir}
-    first_derail = next((k for k, o in enumerate(outcomes) if o == "derails"), None)
-    if first_derail is None:
-        diagram.notes.append("no derailment on the speed grid: raise the speeds")
-    elif first_derail == 0:
-        diagram.notes.append("derails at the lowest grid speed")
-    else:
-        jobs["derailment"] = {"function": bisect_speed, "scenario": scenario,
-                              "settings": settings, "low": settings.speeds[first_derail - 1],
-                              "high": settings.speeds[first_derail], "above": "derails",
-                              "initial": initial, "out_dir": runs_dir}
+    first_alive = _first(outcomes, lambda o: o != "decays")
+    first_derail = _first(outcomes, lambda o: o == "derails")
+    for key, first, above, none, lowest in (
+            ("nonlinear", first_alive, "alive", "no flange cycle on the speed grid: raise the "
+             "speeds", "the cycle exists at the lowest grid speed: lower the speeds"),
+            ("derailment", first_derail, "derails", "no derailment on the speed grid: raise "
+             "the speeds", "derails at the lowest grid speed")):
+        if first is None or first == 0:
+            diagram.notes.append(none if first is None else lowest)
+            continue
+        jobs[key] = {"function": bisect_speed, "scenario": scenario, "settings": settings,
+                     "low": settings.speeds[first - 1], "high": settings.speeds[first],
+                     "above": above, "initial": initial, "out_dir": runs_dir}
     unstable_speeds = settings.unstable_speeds
     if unstable_speeds is None:
         top = v_lin if v_lin is not None else settings.speeds[-1]

@@ -58,6 +58,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .dumitru_hunting import DumitruBogie
+
 #: The paper's results of the R = 1600 m example (Dumitru et al., section 4).
 PAPER = {
     "R": 1600.0, "yc0": 1.438e-3, "A": 1.3667, "B": 0.0439, "C": 1.0179,
@@ -67,6 +69,9 @@ PAPER = {
 }
 
 
+_Y32R = DumitruBogie()
+
+
 @dataclass(frozen=True)
 class CurvingBogie:
     """Y32R bogie of Dumitru et al., section 4 (SI units).
@@ -74,16 +79,17 @@ class CurvingBogie:
     The creep coefficients of one wheel are f_x = chi_x Q and f_y = chi_y Q [N].
     """
 
-    wheel_load: float = 59.65e3      #: Q [N], vertical load of one wheel
-    semi_wheelbase: float = 1.28     #: a [m], wheelset to bogie centre
-    box_half_spacing: float = 1.0    #: b [m], half the lateral distance of the axle boxes
-    half_gauge: float = 0.75         #: e [m], half the distance of the rolling circles
-    rolling_radius: float = 0.46     #: r [m]
-    conicity: float = 0.15           #: gamma [1], equivalent conicity
-    chi_x: float = 76.8              #: chi_x [1], longitudinal creep coefficient / Q
-    chi_y: float = 76.8              #: chi_y [1], lateral creep coefficient / Q
-    stiffness_x: float = 1.0e7       #: k_x [N/m], longitudinal, per axle box
-    stiffness_y: float = 5.0e7       #: k_y [N/m], lateral, per axle box
+    # the Y32R data are the same as those of the hunting example (one source: dumitru_hunting)
+    wheel_load: float = _Y32R.wheel_load              #: Q [N], vertical load of one wheel
+    semi_wheelbase: float = _Y32R.semi_wheelbase      #: a [m], wheelset to bogie centre
+    box_half_spacing: float = _Y32R.box_half_spacing  #: b [m], half the axle-box spacing
+    half_gauge: float = _Y32R.half_gauge              #: e [m], half the rolling-circle spacing
+    rolling_radius: float = _Y32R.rolling_radius      #: r [m]
+    conicity: float = _Y32R.conicity                  #: gamma [1], equivalent conicity
+    chi_x: float = _Y32R.creep_ratio                  #: chi_x [1], longitudinal creep / Q
+    chi_y: float = _Y32R.creep_ratio                  #: chi_y [1], lateral creep / Q
+    stiffness_x: float = _Y32R.stiffness_x            #: k_x [N/m], longitudinal, per box
+    stiffness_y: float = _Y32R.stiffness_y            #: k_y [N/m], lateral, per box
 
     @property
     def f_x(self) -> float:
