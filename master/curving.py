@@ -33,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fmus.common.units import GRAVITY
+
 from .errors import ScenarioError
 from .monolithic import Assembly
 from .scenario import Scenario
@@ -174,7 +176,7 @@ def solve(scenario: Scenario, radius: float, cant: float = 0.0, speed: float | N
     _, ys = asm.inputs_outputs(0.0, x)
     y = ys[b]
     v = bogie.speed
-    a_nc = v ** 2 / radius * math.cos(cant) + 9.80665 * math.sin(cant)
+    a_nc = v ** 2 / radius * math.cos(cant) + GRAVITY * math.sin(cant)
     out = []
     q0 = bogie.contact.axle_load / 2.0
     for i in range(1, nw + 1):

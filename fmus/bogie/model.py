@@ -88,6 +88,7 @@ class BogieModel(Model):
         self.input_specs = self.io.input_specs
         self.output_specs = self.io.output_specs
         self.state_specs = self._states()
+        self._gyro = p["wheelset.spin_inertia"] * self.speed / p["contact.rolling_radius"]
         self._mass = self._mass_vector()
         self._linear = self._linear_matrix()
         # index array into x of the contact kinematics (rows WHEEL_ROWS of contact_forces:
@@ -116,14 +117,13 @@ class BogieModel(Model):
         carried = nw * (self.contact.axle_load / GRAVITY - p["wheelset.mass"])
         self._frame_lateral_mass = p["frame.mass"] + p["static.carried_lateral_share"] * max(
             carried - p["frame.mass"], 0.0)
-        self._gyro = p["wheelset.spin_inertia"] * self.speed / p["contact.rolling_radius"]
         # the equilibrium about which the linear forces act (wheelset z at the static
         # penetration)
         self.equilibrium = np.zeros(2 * self.n_q + self.n_mean)
         for i in range(self.n_wheelsets):
             self.equilibrium[N_FRAME + N_WS * i + 2] = self._static_z
         # the running means start at the static Y/Q of the centred bogie
-        _, wheel = self._evaluate(0.0, self.equilibrium, self.default_inputs(), True)
+        _, wheel, _ = self._evaluate(0.0, self.equilibrium, self.default_inputs(), True)
         self.equilibrium[2 * self.n_q:] = wheel.y_over_q
 
     def _static_wheelset_z(self) -> float:
@@ -195,7 +195,7 @@ class BogieModel(Model):
         k_mat[fx, fx] += p["frame.drawbar_stiffness"]
         c_mat[fx, fx] += p["frame.drawbar_damping"]
         kt, ct = p["axle.torsional_stiffness"], p["axle.torsional_damping"]
-        gyro = p["wheelset.spin_inertia"] * self.speed / p["contact.rolling_radius"]
+        gyro = self._gyro
         for i in range(nw):
             a, b = n_susp + 2 * i, n_susp + 2 * i + 1
             for mat, val in ((k_mat, kt), (c_mat, ct)):
@@ -229,7 +229,8 @@ class BogieModel(Model):
 
     # -- equations -----------------------------------------------------------------------
     def _evaluate(self, t: float, x: np.ndarray, u: np.ndarray, diagnostics: bool):
-        """Accelerations and, with ``diagnostics``, the ContactResult (else None)."""
+        """Accelerations, the ContactResult with ``diagnostics`` (else None) and the
+        (5, n_wheels) wheel forces."""
         io = self.io
         wheels, rails = x[self._iwheels], io.rails(u)
         kappa, cant = io.curvature(u), io.cant(u)
@@ -257,18 +258,18 @@ class BogieModel(Model):
             gen[self._ws_lat] -= self.p["wheelset.mass"] * a_nc
             gen[self._ws_roll] += self._gyro * self.speed * kappa
         acc = self._linear @ q + gen / self._mass
-        if diagnostics:
-            return acc, wheel
-        return acc, self.contact.y_over_q(forces)
+        return acc, wheel, forces
 
     def derivatives(self, t, x, u):
-        acc, y_over_q = self._evaluate(t, x, u, diagnostics=False)
+        acc, _, forces = self._evaluate(t, x, u, diagnostics=False)
         nqv = 2 * self.n_q
-        mean_rate = self._mean_rate * (y_over_q - x[nqv:])    # first-order lag, tau = L / V
+        # running means of Y/Q: first-order lag, tau = L / V (frozen when L = 0)
+        mean_rate = (self._mean_rate * (self.contact.y_over_q(forces) - x[nqv:])
+                     if self._mean_rate else np.zeros(self.n_mean))
         return np.concatenate((x[self.n_q:nqv], acc, mean_rate))
 
     def outputs(self, t, x, u):
-        acc, wheel = self._evaluate(t, x, u, diagnostics=True)
+        acc, wheel, _ = self._evaluate(t, x, u, diagnostics=True)
         mean = x[2 * self.n_q:] if self._mean_rate > 0.0 else wheel.y_over_q
         wheel.y_over_q_mean = mean
         wheel.nadal_ratio_mean = mean / self.contact.nadal
