@@ -5,7 +5,8 @@ pythonfmu): the model class of a railcosim FMU is found from ``master.build``.  
 connections are applied algebraically: within one right-hand-side evaluation the outputs
 are computed component by component in the scenario's order, as many rounds as there are
 components, so every chain of direct feedthrough settles (as the master's initial exchange
-does).  The result is one state vector, one ``rhs(t, x)`` and the equilibrium ``x0``.
+does).  The result is one state vector, one ``rhs(t, x)`` and the equilibrium ``x0``; its
+linearisation is ``master.stability``.
 """
 
 from __future__ import annotations
@@ -110,33 +111,6 @@ class Assembly:
             xm[k] -= h
             jac[:, k] = (self.rhs(t, xp) - self.rhs(t, xm)) / (2 * h)
         return jac
-
-
-def least_damped_mode(jac: np.ndarray, min_frequency: float = 1.0) -> complex:
-    """The eigenvalue with the largest real part among the oscillatory modes above
-    ``min_frequency`` [Hz]."""
-    lam = np.linalg.eigvals(jac)
-    lam = lam[np.abs(lam.imag) > 2 * np.pi * min_frequency]
-    return complex(lam[np.argmax(lam.real)])
-
-
-def linear_critical_speed(scenario: Scenario, speeds, component: str = "bogie",
-                          parameter: str = "speed") -> tuple[float, float]:
-    """Lowest speed [m/s] of the grid ``speeds`` (refined by Brent's method) at which the
-    least damped oscillatory mode of the assembled, linearised system becomes unstable, and
-    its frequency [Hz] there."""
-    from scipy.optimize import brentq
-
-    def growth(v: float) -> complex:
-        asm = Assembly.from_scenario(scenario, {component: {parameter: float(v)}})
-        return least_damped_mode(asm.jacobian())
-
-    real = [growth(v).real for v in speeds]
-    for k in range(1, len(real)):
-        if real[k - 1] < 0 <= real[k]:
-            vc = brentq(lambda v: growth(v).real, speeds[k - 1], speeds[k], xtol=1e-3)
-            return vc, abs(growth(vc).imag) / (2 * np.pi)
-    raise ScenarioError(f"no linear critical speed between {speeds[0]} and {speeds[-1]} m/s")
 
 
 #: scipy solvers the monolithic run accepts (solve_ivp names)

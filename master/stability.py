@@ -60,8 +60,8 @@ class StabilityResult:
 
 
 def oscillatory_modes(jac: np.ndarray, min_frequency: float = MIN_FREQUENCY) -> np.ndarray:
-    """Eigenvalues with Im > 2 pi min_frequency (one of each conjugate pair), least damped
-    (largest damping-ratio-signed real part) first."""
+    """Eigenvalues with Im > 2 pi min_frequency (one of each conjugate pair), the least
+    damped (smallest damping ratio) first."""
     lam = np.linalg.eigvals(jac)
     lam = lam[lam.imag > 2.0 * np.pi * min_frequency]
     zeta = -lam.real / np.abs(lam)
@@ -117,6 +117,18 @@ def critical_point(lin: _Linearisation, speeds, reals=None) -> tuple[float | Non
                         xtol=1e-4)
             return vc, abs(lin.least_damped(vc).imag) / (2.0 * math.pi)
     return None, None
+
+
+def critical_speed(scenario: Scenario, speeds, component: str = "bogie",
+                   parameter: str = "speed") -> tuple[float, float]:
+    """Linear critical speed [m/s] and its frequency [Hz] on the grid ``speeds`` (refined);
+    ScenarioError when the least damped mode does not cross in the range."""
+    speeds = [float(v) for v in speeds]
+    vc, fc = critical_point(_Linearisation(scenario, component, parameter), speeds)
+    if vc is None:
+        raise ScenarioError(f"no linear critical speed between {speeds[0]:g} and "
+                            f"{speeds[-1]:g} m/s")
+    return vc, fc
 
 
 def analyse(scenario: Scenario, speeds, component: str = "bogie", parameter: str = "speed",

@@ -6,7 +6,8 @@ import numpy as np
 
 from fmus.testing.oscillator import exact_solution
 from master import Scenario
-from master.monolithic import Assembly, least_damped_mode, simulate_monolithic
+from master.monolithic import Assembly, simulate_monolithic
+from master.stability import oscillatory_modes
 
 M1 = {"mass": 1.0, "stiffness": 1.0, "x0": 1.0}
 M2 = {"mass": 1.0, "stiffness": 1.0, "x0": 0.0, "coupling_stiffness": 2.0}
@@ -39,4 +40,4 @@ def test_linearisation_gives_the_oscillator_frequencies():
     # undamped: omega^2 = eigenvalues of M^-1 K with K = [[k1 + kc, -kc], [-kc, k2 + kc]]
     expected = np.sqrt(np.linalg.eigvalsh(np.array([[3.0, -2.0], [-2.0, 3.0]])))
     assert np.allclose(lam[::2], expected, rtol=1e-6)
-    assert abs(least_damped_mode(jac, min_frequency=0.01).real) < 1e-6
+    assert abs(oscillatory_modes(jac, min_frequency=0.01)[0].real) < 1e-6

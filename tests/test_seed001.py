@@ -12,7 +12,7 @@ import pytest
 
 from master import load_scenario, simulate
 from master.hunting import hunting_summary, oscillation
-from master.monolithic import linear_critical_speed
+from master.stability import critical_speed as linear_critical_speed
 
 from conftest import ROOT
 

@@ -138,7 +138,7 @@ SPEEDS = np.arange(50.0, 90.01, 5.0)   #: speed grid of the eigenvalue scan [m/s
 
 def variant_critical_speed(overrides: dict) -> float:
     """Linear critical speed [m/s] of the elastic-track system with parameter overrides."""
-    from master.monolithic import linear_critical_speed
+    from master.stability import critical_speed as linear_critical_speed
 
     sc = load_scenario(BASE)
     apply(sc, overrides)
@@ -148,16 +148,30 @@ def variant_critical_speed(overrides: dict) -> float:
 def linear_critical_speeds() -> dict:
     """Linear critical speed [m/s] and frequency [Hz] of the Y32 on the elastic track and on a
     rigid track: eigenvalues of the assembled models' own equations (master.monolithic)."""
-    from master.monolithic import linear_critical_speed
+    from master.stability import critical_speed as linear_critical_speed
 
-    elastic = load_scenario(BASE)
-    rigid = load_scenario(BASE)
-    rigid.component("track").fmu = "RigidTrack"
-    rigid.component("track").parameters = {
-        k: v for k, v in rigid.component("track").parameters.items()
-        if not k.startswith(("static.", "rail.", "sleeper."))}
-    return {"elastic": linear_critical_speed(elastic, SPEEDS),
-            "rigid": linear_critical_speed(rigid, SPEEDS)}
+    return {"elastic": linear_critical_speed(load_scenario(BASE), SPEEDS),
+            "rigid": linear_critical_speed(rigid_track(load_scenario(BASE)), SPEEDS)}
+
+
+def rigid_track(sc):
+    """The scenario with its elastic track replaced by the RigidTrack FMU (same axles and
+    irregularity, no track dynamics)."""
+    track = sc.component("track")
+    track.fmu = "RigidTrack"
+    track.parameters = {k: v for k, v in track.parameters.items()
+                        if not k.startswith(("static.", "rail.", "sleeper."))}
+    return sc
+
+
+def kalker_f11(bogie_params: dict) -> float:
+    """Kalker f11 [N] of one tread contact of the Y32 bogie model with these parameters at
+    its static wheel load (``contact.creep_factor`` left out)."""
+    from fmus.bogie.model import Y32BogieModel
+
+    m = Y32BogieModel({k: v for k, v in bogie_params.items() if k != "contact.creep_factor"})
+    tread = m.contact.profile.tread(np.zeros(1))
+    return float(tread.creep_coefficients(np.array([m.contact.axle_load / 2.0]))[0][0])
 
 
 # ------------------------------------------------------------------------------- plots
