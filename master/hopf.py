@@ -245,16 +245,12 @@ def _flange_clearance(scenario: Scenario, settings: HopfSettings) -> float:
     return float(specs["contact.flange_clearance"].default)
 
 
-def _call(function, **kwargs):
-    return function(**kwargs)
-
-
 def trace(scenario: Scenario, settings: HopfSettings, out_dir: Path,
           scheduler: str | None = None, workers: int | None = None,
           progress: bool = True) -> HopfDiagram:
     """The whole diagram (module docstring)."""
     from . import stability
-    from .parallel import run_parallel
+    from .parallel import call, run_parallel
 
     from . import build
 
@@ -269,7 +265,7 @@ def trace(scenario: Scenario, settings: HopfSettings, out_dir: Path,
     v_lin, f_lin = lin.critical_speed, lin.critical_frequency
 
     # 1. the stable branch on the grid
-    grid = run_parallel(_call, {v: {"function": run_point, "scenario": scenario,
+    grid = run_parallel(call, {v: {"function": run_point, "scenario": scenario,
                                     "settings": settings, "speed": v, "defect": 0.0,
                                     "initial": initial,
                                     "out_dir": _out(runs_dir, "grid", v)}
@@ -307,7 +303,7 @@ def trace(scenario: Scenario, settings: HopfSettings, out_dir: Path,
     for v in unstable_speeds:
         jobs[("unstable", v)] = {"function": bisect_defect, "scenario": scenario,
                                  "settings": settings, "speed": v, "out_dir": runs_dir}
-    done = run_parallel(_call, jobs, scheduler=scheduler, workers=workers,
+    done = run_parallel(call, jobs, scheduler=scheduler, workers=workers,
                         description="hopf: bisections", progress=progress)
     _raise_failed(done)
     if "nonlinear" in done:

@@ -40,6 +40,12 @@ def _client(scheduler: str | None, workers: int | None):
     return Client(cluster), cluster
 
 
+def call(function: Callable[..., Any], **kwargs) -> Any:
+    """``function(**kwargs)``: for jobs that name their own function, ``run_parallel(call,
+    {key: {"function": f, ...}})``."""
+    return function(**kwargs)
+
+
 def run_parallel(function: Callable[..., Any], jobs: Mapping[Hashable, Mapping[str, Any]],
                  scheduler: str | None = None, workers: int | None = None,
                  description: str = "runs", progress: bool = True) -> dict:

@@ -41,7 +41,7 @@ sys.path.insert(0, str(ROOT))
 
 from master import load_scenario, simulate  # noqa: E402
 from master.monolithic import simulate_monolithic  # noqa: E402
-from master.parallel import run_parallel  # noqa: E402
+from master.parallel import call, run_parallel  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "y32_defect_2.1mm.toml"
 RUNS = ROOT / "results" / "coupling_study"
@@ -132,16 +132,12 @@ def jobs(stop: float) -> dict:
     return out
 
 
-def _call(function, **kwargs):
-    return function(**kwargs)
-
-
 def measure(stop: float, workers: int | None, scheduler: str | None,
             repeats: int) -> dict:
     todo = jobs(stop)
     # the longest runs first, so the workers stay busy to the end
     order = sorted(todo, key=lambda k: (k[0] != "reference", k[1]))
-    results = run_parallel(_call, {k: {"function": todo[k][0], **todo[k][1]} for k in order},
+    results = run_parallel(call, {k: {"function": todo[k][0], **todo[k][1]} for k in order},
                            scheduler=scheduler, workers=workers, description="coupling study")
     for key, value in results.items():
         if isinstance(value, Exception):

@@ -21,7 +21,6 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -31,6 +30,7 @@ from master import load_scenario  # noqa: E402
 from master.analytic import bettaieb_curving as bt  # noqa: E402
 from master.analytic import dumitru_curving as dc  # noqa: E402
 from master.curving import solve  # noqa: E402
+from validation.seed001 import kalker_f11  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "y32_curve_1600m.toml"
 DOC = ROOT / "docs" / "curving.md"
@@ -50,15 +50,6 @@ def dumitru_overrides(p: dc.CurvingBogie, creep: str) -> dict:
     if creep == "chi":
         over["contact.creep_factor"] = p.f_x / kalker_f11(over)
     return over
-
-
-def kalker_f11(over: dict) -> float:
-    """Kalker f11 [N] of one tread contact of our model at the static wheel load."""
-    from fmus.bogie.model import Y32BogieModel
-
-    m = Y32BogieModel({k: v for k, v in over.items() if k != "contact.creep_factor"})
-    tread = m.contact.profile.tread(np.zeros(1))
-    return float(tread.creep_coefficients(np.array([m.contact.axle_load / 2.0]))[0][0])
 
 
 def bettaieb_overrides(v: bt.Vehicle) -> dict:

@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT))
 from master import load_scenario  # noqa: E402
 from master.analytic import dumitru_hunting  # noqa: E402
 from master.stability import analyse, parse_range, write  # noqa: E402
-from validation.seed001 import apply  # noqa: E402
+from validation.seed001 import apply, kalker_f11, rigid_track  # noqa: E402
 
 BASE = ROOT / "scenarios" / "y32_defect_2.1mm.toml"
 DOC = ROOT / "docs" / "stability.md"
@@ -38,20 +38,11 @@ CONICITY = (0.05, 0.10, 0.124, 0.15, 0.20)
 PAPER_VC, PAPER_F = 69.6, 5.0
 
 
-def rigid(sc):
-    """The same scenario on the RigidTrack FMU."""
-    track = sc.component("track")
-    track.fmu = "RigidTrack"
-    track.parameters = {k: v for k, v in track.parameters.items()
-                        if not k.startswith(("static.", "rail.", "sleeper."))}
-    return sc
-
-
 def y32(overrides: dict | None = None, on_rigid: bool = False):
     sc = load_scenario(BASE)
     if overrides:
         apply(sc, {"bogie": overrides})
-    return rigid(sc) if on_rigid else sc
+    return rigid_track(sc) if on_rigid else sc
 
 
 def dumitru_overrides(b) -> dict:
@@ -99,7 +90,7 @@ def dumitru_rows() -> list[dict]:
     # k_y per box whose condensed k_y* is the stated 1.481 MN/m
     ky_stated = b.equivalent_stiffness * kxb2 / (kxb2 - b.equivalent_stiffness * a2)
     speeds = parse_range("2:150:4")
-    f11 = kalker_creep(dumitru_overrides(b))
+    f11 = kalker_f11(dumitru_overrides(b))
     out = []
     for label, ky, chi_creep, frame in (
             ("k_y printed (k_y* 5.44 MN/m), Kalker creep", b.stiffness_y, False, None),
@@ -113,7 +104,7 @@ def dumitru_rows() -> list[dict]:
         if frame:
             over.update({"frame.mass": frame, "frame.roll_inertia": frame,
                          "frame.pitch_inertia": frame, "frame.yaw_inertia": frame})
-        sc = rigid(load_scenario(BASE))
+        sc = rigid_track(load_scenario(BASE))
         sc.component("bogie").parameters.update(over)
         ours = analyse(sc, speeds, n_modes=1)
         analytic = dataclasses.replace(
@@ -125,15 +116,6 @@ def dumitru_rows() -> list[dict]:
                     "ours_f": ours.critical_frequency, "analytic_vc": vc,
                     "analytic_omega": omega})
     return out
-
-
-def kalker_creep(over: dict) -> float:
-    """Kalker f11 [N] of one tread contact of our model at the static wheel load."""
-    from fmus.bogie.model import Y32BogieModel
-
-    m = Y32BogieModel({k: v for k, v in over.items() if k != "contact.creep_factor"})
-    tread = m.contact.profile.tread(np.zeros(1))
-    return float(tread.creep_coefficients(np.array([m.contact.axle_load / 2.0]))[0][0])
 
 
 def plot_variants(variants) -> None:
