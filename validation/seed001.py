@@ -147,7 +147,7 @@ def variant_critical_speed(overrides: dict) -> float:
 
 def linear_critical_speeds() -> dict:
     """Linear critical speed [m/s] and frequency [Hz] of the Y32 on the elastic track and on a
-    rigid track: eigenvalues of the assembled models' own equations (master.monolithic)."""
+    rigid track: eigenvalues of the assembled models' own equations (master.stability)."""
     from master.stability import critical_speed as linear_critical_speed
 
     return {"elastic": linear_critical_speed(load_scenario(BASE), SPEEDS),
@@ -308,7 +308,7 @@ def write_report(data: dict, plots: list[str]) -> None:
     vr, fr_ = data["linear_critical_speed"]["rigid"]
     vt = data["v_test"]
     row("linear critical speed", "69.6 m/s", f"{vc:.1f} m/s", pct(vc, 69.6),
-        "eigenvalues of the assembled bogie + elastic track models (master.monolithic)")
+        "eigenvalues of the assembled bogie + elastic track models (master.stability)")
     row("linear critical speed on a rigid track", "", f"{vr:.1f} m/s", "",
         "the same bogie on RigidTrack: the elastic track lowers it")
     row("hunting frequency at the critical speed", "about 5 Hz", f"{fc:.2f} Hz", pct(fc, 5.0))
