@@ -59,16 +59,12 @@ class Assembly:
         index = {n: i for i, n in enumerate(names)}
         pairs: dict[tuple[int, int], list[tuple[int, int]]] = {}
         for conn in scenario.connections:
-            src, _, out = conn.source.partition(".")
-            dst, _, inp = conn.target.partition(".")
+            src, dst = conn.source.partition(".")[0], conn.target.partition(".")[0]
             s, d = index[src], index[dst]
-            if out:
-                found = [(models[d].input_index(inp), models[s].output_index(out))]
-            else:
-                outs = {v.name for v in models[s].output_specs}
-                found = [(models[d].input_index(v.name), models[s].output_index(v.name))
-                         for v in models[d].input_specs if v.name in outs]
-            pairs.setdefault((d, s), []).extend(found)
+            found = conn.pairs([v.name for v in models[s].output_specs],
+                               [v.name for v in models[d].input_specs])
+            pairs.setdefault((d, s), []).extend(
+                (models[d].input_index(i), models[s].output_index(o)) for o, i in found)
         links = [(d, np.array([a for a, _ in p]), s, np.array([b for _, b in p]))
                  for (d, s), p in pairs.items()]
         order = [index[n] for n in (scenario.simulation.order or names)]

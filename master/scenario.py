@@ -32,6 +32,11 @@ Schema (every key is optional unless marked *required*; unknown keys are refused
     [[connections]]           # component -> component: every output of `from` whose name is
     from = "loads"            # an input of `to`
     to = "track"
+    [[connections]]           # component -> component with renaming: only outputs whose name
+    from = "body"             # starts with a key of `rename` (the longest matching key wins),
+    to = "bogie2"             # each to the input named by replacing that prefix with its
+    rename = { "bogie2." = "", "vehicle." = "carbody." }   # value, where `to` has that input
+                              # ("" as a key matches every name; component connections only)
 
     extends = "base.toml"     # optional, first key: start from another scenario file (relative
                               # to this one); tables merge key by key, arrays are replaced
@@ -62,8 +67,75 @@ class ComponentSpec:
 
 @dataclass
 class ConnectionSpec:
-    source: str   # "comp" or "comp.variable"
+    """One ``[[connections]]`` entry: ``source`` -> ``target``, each "comp" or "comp.variable".
+
+    ``rename`` (component -> component only) maps prefixes of ``source``'s output names to
+    prefixes of ``target``'s input names; ``None`` connects outputs to inputs of the same name.
+    """
+
+    source: str
     target: str
+    rename: dict[str, str] | None = None
+
+    def __post_init__(self) -> None:
+        if self.rename is None:
+            return
+        where = f"connection {self.source} -> {self.target}"
+        if not isinstance(self.rename, dict) or not all(
+                isinstance(k, str) and isinstance(v, str) for k, v in self.rename.items()):
+            raise ScenarioError(f"{where}: rename = {self.rename!r} must be a table of strings "
+                                '(output name prefix = input name prefix)')
+        if self.source.partition(".")[2] or self.target.partition(".")[2]:
+            raise ScenarioError(f"{where}: rename only applies to a component -> component "
+                                "connection")
+        self.rename = dict(self.rename)
+
+    def pairs(self, output_names, input_names) -> list[tuple[str, str]]:
+        """(output, input) variable names this connection joins, in the order of the inputs.
+
+        ``output_names``/``input_names``: the outputs of the source component and the inputs
+        of the target.  A variable -> variable connection gives its one pair unchecked (the
+        caller checks the variables).  A component -> component connection gives each output
+        whose name, renamed, is an input: without ``rename`` the same name; with it, the
+        longest key that starts the name is replaced by its value and names no key starts are
+        left out.  Raises ``ScenarioError`` when one end is a variable and the other a
+        component, when nothing connects, or when two outputs would feed the same input.
+        """
+        src, _, out = self.source.partition(".")
+        dst, _, inp = self.target.partition(".")
+        where = f"connection {self.source} -> {self.target}"
+        if bool(out) != bool(inp):
+            raise ScenarioError(f"{where}: give two variables or two components")
+        if out:
+            return [(out, inp)]
+        rename = {"": ""} if self.rename is None else self.rename
+        keys = sorted(rename, key=len, reverse=True)
+        inputs = list(input_names)
+        wanted = set(inputs)
+        fed: dict[str, str] = {}
+        for name in output_names:
+            key = next((k for k in keys if name.startswith(k)), None)
+            if key is None:
+                continue
+            target = rename[key] + name[len(key):]
+            if target not in wanted:
+                continue
+            if target in fed:
+                raise ScenarioError(f"{where}: rename feeds input '{target}' of '{dst}' from "
+                                    f"both '{fed[target]}' and '{name}'")
+            fed[target] = name
+        if not fed:
+            if self.rename is None:
+                raise ScenarioError(f"{where}: no output of '{src}' has the name of an input "
+                                    f"of '{dst}'")
+            raise ScenarioError(f"{where}: rename {_inline(self.rename)} connects no output of "
+                                f"'{src}' to an input of '{dst}'")
+        return [(fed[name], name) for name in inputs if name in fed]
+
+
+def _inline(table: dict[str, str]) -> str:
+    """A rename table as TOML writes it inline: ``{ "a." = "b." }``."""
+    return "{ " + ", ".join(f'"{k}" = "{v}"' for k, v in table.items()) + " }"
 
 
 @dataclass
@@ -145,8 +217,9 @@ class Scenario:
             where = f"connection {k + 1}"
             if not isinstance(conn, dict):
                 raise ScenarioError(f"{where} must be a table with 'from' and 'to'")
-            _keys(conn, where, {"from", "to"}, required={"from", "to"})
-            connections.append(ConnectionSpec(str(conn["from"]), str(conn["to"])))
+            _keys(conn, where, {"from", "to", "rename"}, required={"from", "to"})
+            connections.append(ConnectionSpec(str(conn["from"]), str(conn["to"]),
+                                              conn.get("rename")))
         out_raw = data.get("output", {})
         _keys(out_raw, "[output]", {"directory", "decimation", "signals", "plots"})
         output = OutputSettings(

@@ -50,28 +50,19 @@ class System:
 
     # -- building ------------------------------------------------------------------------
     def connect(self, conn: ConnectionSpec) -> None:
-        src_comp, src_var = self._split(conn.source, "from")
-        dst_comp, dst_var = self._split(conn.target, "to")
-        if (src_var is None) != (dst_var is None):
-            raise ScenarioError(f"connection {conn.source} -> {conn.target}: give two variables "
-                                "or two components")
-        if src_var is None:
-            outputs = set(self.fmus[src_comp].names("output"))
-            pairs = [(n, n) for n in self.fmus[dst_comp].names("input") if n in outputs]
-            if not pairs:
-                raise ScenarioError(f"connection {src_comp} -> {dst_comp}: no output of "
-                                    f"'{src_comp}' has the name of an input of '{dst_comp}'")
-        else:
-            pairs = [(src_var, dst_var)]
-        for out_name, in_name in pairs:
+        """Add the variable pairs of one connection (``ConnectionSpec.pairs``), checked."""
+        src_comp = self._component(conn.source, "from")
+        dst_comp = self._component(conn.target, "to")
+        for out_name, in_name in conn.pairs(self.fmus[src_comp].names("output"),
+                                            self.fmus[dst_comp].names("input")):
             self._add(Connection(src_comp, out_name, dst_comp, in_name))
 
-    def _split(self, ref: str, key: str) -> tuple[str, str | None]:
-        comp, _, var = ref.partition(".")
+    def _component(self, ref: str, key: str) -> str:
+        comp = ref.partition(".")[0]
         if comp not in self.fmus:
             raise ScenarioError(f"connection '{key}' = '{ref}': no component named '{comp}'; "
                                 f"components: {', '.join(self.fmus)}")
-        return comp, (var or None)
+        return comp
 
     def _add(self, c: Connection) -> None:
         out = self.fmus[c.source].variables.get(c.output)

@@ -81,6 +81,7 @@ class WheelRailContact:
         self.r0 = p["contact.rolling_radius"]
         self.e = p["contact.half_gauge"]
         self.mu = p["contact.friction"]
+        self.v_min = p["contact.creep_reference_speed"]
         self.law = p["contact.creep_law"]
         self.creep_factor = p["contact.creep_factor"]
         self.axle_load = p["static.axle_load"]
@@ -143,11 +144,12 @@ class WheelRailContact:
             self._point_data = ContactData(*self._data)   # (a copied model shares no views)
 
     def _points(self, wheels: np.ndarray, rails: np.ndarray, speed: float,
-                curvature: np.ndarray | None = None):
+                curvature: np.ndarray | None = None, mu: float | None = None):
         """Forces and creepages at both contact points of every wheel, (2, n_wheels) each;
-        ``curvature`` [1/m] per wheel (None: straight track)."""
+        ``curvature`` [1/m] per wheel (None: straight track), ``mu`` the friction
+        coefficient (None: contact.friction)."""
         s = self._s
-        v_ref = max(speed, 0.1)
+        v_ref = max(abs(speed), self.v_min)
         _, y, z, roll, yaw, vx, vy, vz, vroll, vyaw, spin = wheels.take(self._both, axis=1)
         rail_y, rail_z, rail_vy, rail_vz, rail_roll = rails.take(self._both, axis=1)
         shift = s * (y - rail_y)
@@ -180,7 +182,8 @@ class WheelRailContact:
 
         # creep and normal forces in the track frame
         f11, f22, f23, _ = data.creep_coefficients(normal)
-        tx, ty = creep_forces(f11, f22, f23, xi_x, xi_y, xi_sp, normal, self.mu, self.law)
+        tx, ty = creep_forces(f11, f22, f23, xi_x, xi_y, xi_sp, normal,
+                              self.mu if mu is None else mu, self.law)
         fy = ty * cos_d - normal * s_sin_d
         fz = normal * cos_d + ty * s_sin_d
         return tx, fy, fz, normal, xi_x, xi_y, xi_sp, r_t
@@ -196,22 +199,24 @@ class WheelRailContact:
         return generalised, spin_torque
 
     def wheel_loads(self, wheels: np.ndarray, rails: np.ndarray, speed: float,
-                    curvature: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                    curvature: np.ndarray | None = None,
+                    mu: float | None = None) -> tuple[np.ndarray, np.ndarray]:
         """What the equations of motion need: per wheel, the (5, n_wheels) forces and moments
         on its wheelset (rows x, y, z [N], roll, yaw [N.m]) and the spin torque [N.m].
 
         ``wheels`` (11, n_wheels) has the rows ``WHEEL_ROWS``, ``rails`` (5, n_wheels) the
         rows ``RAIL_ROWS``; ``speed`` [m/s] is the running speed V; ``curvature`` [1/m] the
-        design curvature at each wheel (None: straight track).
+        design curvature at each wheel (None: straight track); ``mu`` the friction
+        coefficient of the creep law (None: contact.friction).
         """
-        tx, fy, fz, *_ = self._points(wheels, rails, speed, curvature)
+        tx, fy, fz, *_ = self._points(wheels, rails, speed, curvature, mu)
         return self._wheel_loads(tx, fy, fz)
 
     def evaluate(self, wheels: np.ndarray, rails: np.ndarray, speed: float,
-                 curvature: np.ndarray | None = None) -> ContactResult:
+                 curvature: np.ndarray | None = None, mu: float | None = None) -> ContactResult:
         """Forces and diagnostics of every wheel (arguments as for :meth:`wheel_loads`)."""
         tx, fy, fz, normal, xi_x, xi_y, xi_sp, r_t = self._points(wheels, rails, speed,
-                                                                  curvature)
+                                                                  curvature, mu)
         generalised, spin_torque = self._wheel_loads(tx, fy, fz)
         fy, fz = generalised[1], generalised[2]
         n_t, n_f = normal

@@ -34,6 +34,15 @@ FRAME_INPUTS = (
     ("frame.moment_yaw", "N.m", "Secondary suspension moment on the frame about z"),
 )
 
+CARBODY_INPUTS = (
+    ("carbody.speed", "m/s", "Running speed of the car body (used when speed.source = "
+                             "'carbody')"),
+    ("carbody.acceleration", "m/s2", "Longitudinal acceleration of the car body (used when "
+                                     "speed.source = 'carbody')"),
+    ("carbody.position", "m", "Track position of the car body's reference point (used when "
+                              "speed.source = 'carbody')"),
+)
+
 #: per-wheel outputs: name, unit, description, field of ``ContactResult``
 WHEEL_OUTPUTS = (
     ("force_lateral", "N", "Lateral force of the {side} wheel of axle {i} on its rail (+y: left)",
@@ -65,6 +74,21 @@ WHEEL_OUTPUTS = (
      "rolling_radius"),
 )
 
+#: per-axle traction outputs: name, unit, description (rows of the model's ``axle_traction``)
+AXLE_TRACTION_OUTPUTS = (
+    ("tractive_force", "N", "Longitudinal force of the rails on wheelset {i} (both wheels, "
+                            "tread and flange; + forward: traction, - braking)"),
+    ("slip_velocity", "m/s", "Circumferential speed of the wheels of wheelset {i} (mean of "
+                             "the two) minus their forward speed: + spinning, - sliding"),
+    ("creepage", "1", "Mean longitudinal creepage of the two treads of wheelset {i}, "
+                      "positive when driving (the slip velocity over the speed, or over "
+                      "contact.creep_reference_speed near standstill)"),
+    ("adhesion_used", "1", "Tractive force of wheelset {i} over the friction coefficient times "
+                           "its load: the share of the adhesion it uses"),
+    ("macro_slip", "1", "1 while wheelset {i} is in macro-slip (its creepage beyond "
+                        "slip.macro_creepage: the creep force is saturated)"),
+)
+
 WHEELSET_OUTPUTS = (
     ("wheelset.longitudinal", "m", "Longitudinal displacement of wheelset {i}", "x"),
     ("wheelset.lateral", "m", "Lateral displacement of wheelset {i} from the track centre", "y"),
@@ -87,12 +111,15 @@ class BogieInterface:
             ins += [Variable(f"axle{i}.{n}", u, d.format(i=i)) for n, u, d in AXLE_INPUTS]
         ins += [Variable(n, u, d) for n, u, d in FRAME_INPUTS]
         ins += [Variable(f"axle{i}.drive_torque", "N.m",
-                         f"Drive (+) or brake (-) torque on wheelset {i} about its axle")
+                         f"Drive (+) or brake (-) torque on wheelset {i} about its axle; its "
+                         f"reaction goes into the frame through the motor (axle{i}.motor_side)")
                 for i in range(1, nw + 1)]
+        ins += [Variable(n, u, d) for n, u, d in CARBODY_INPUTS]
         self.input_specs = tuple(ins)
         per_axle_in = 2 * len(RAIL_INPUTS) + len(AXLE_INPUTS)
         self._frame_start = nw * per_axle_in
         self._drive_start = self._frame_start + len(FRAME_INPUTS)
+        self._carbody_start = self._drive_start + nw
 
         outs = list(vehicle_inputs())
         for i in range(1, nw + 1):
@@ -102,6 +129,8 @@ class BogieInterface:
             outs += [Variable(f"axle{i}.{n}", u, d.format(i=i)) for n, u, d, _ in WHEELSET_OUTPUTS]
             outs.append(Variable(f"axle{i}.wheelset.lateral_acceleration", "m/s2",
                                  f"Lateral acceleration of wheelset {i}"))
+            outs += [Variable(f"axle{i}.{n}", u, d.format(i=i))
+                     for n, u, d in AXLE_TRACTION_OUTPUTS]
         frame_names = [("x", "m"), ("y", "m"), ("z", "m"), ("roll", "rad"), ("pitch", "rad"),
                        ("yaw", "rad")]
         outs += [Variable(f"frame.{n}", u, f"Frame {n} (from static equilibrium)")
@@ -117,6 +146,8 @@ class BogieInterface:
                              "limit"))
         outs.append(Variable("max_nadal_ratio", "1", "Largest y_over_q_mean of all wheels over "
                              "the Nadal limit (the derailment indicator fires above 1)"))
+        outs.append(Variable("contact.friction_coefficient", "1", "Friction coefficient of the "
+                             "creep law at the present speed (contact.friction_law)"))
         self.output_specs = tuple(outs)
 
         # index arrays of the hot path: inputs per wheel (ws1 L, ws1 R, ws2 L, ...), outputs
@@ -135,16 +166,17 @@ class BogieInterface:
     def _output_gather(self) -> np.ndarray:
         """Positions in the source vector of ``assemble_outputs`` of every output.
 
-        Source: speed, position, derailment, max_nadal_ratio, then each field of
-        ``WHEEL_OUTPUTS`` for all wheels, then q (from the equilibrium), v and the
-        accelerations.
+        Source: speed, position, derailment, max_nadal_ratio, friction coefficient, then
+        each field of ``WHEEL_OUTPUTS`` for all wheels, then q (from the equilibrium), v and
+        the accelerations, then each row of ``AXLE_TRACTION_OUTPUTS`` for all axles.
         """
         nw, nf = self.nw, len(WHEEL_OUTPUTS)
         nwh = 2 * nw
         nq = len(FRAME_DOF) + (len(WHEELSET_DOF) + 2) * nw
-        fields = 4                         # after speed, position, derailment, max Y/Q
+        fields = 5                # after speed, position, derailment, max Y/Q, friction
         q0 = fields + nf * nwh
         v0, a0 = q0 + nq, q0 + 2 * nq
+        t0 = q0 + 3 * nq
         ws = len(FRAME_DOF)
         order = [0, 1]
         for i in range(nw):
@@ -153,8 +185,9 @@ class BogieInterface:
             first = ws + len(WHEELSET_DOF) * i
             order += [q0 + first + d for d in range(len(WHEELSET_DOF))]
             order.append(a0 + first + 1)   # lateral acceleration of wheelset i
+            order += [t0 + f * nw + i for f in range(len(AXLE_TRACTION_OUTPUTS))]
         order += [q0 + d for d in range(ws)] + [v0 + d for d in range(ws)]   # frame
-        order += [a0 + 1, 2, 3]            # frame lateral acceleration, derailment, max Y/Q
+        order += [a0 + 1, 2, 3, 4]   # frame lateral acceleration, derailment, max Y/Q, mu
         return np.array(order)
 
     # -- inputs --------------------------------------------------------------------------
@@ -178,16 +211,23 @@ class BogieInterface:
     def drive_torques(self, u: np.ndarray) -> np.ndarray:
         return u[self._drive_start:self._drive_start + self.nw]
 
+    def carbody(self, u: np.ndarray) -> np.ndarray:
+        """Speed [m/s], acceleration [m/s2] and position [m] of the car body."""
+        return u[self._carbody_start:self._carbody_start + len(CARBODY_INPUTS)]
+
     def wheel_drive_torques(self, u: np.ndarray) -> np.ndarray:
         """Half the drive torque of its wheelset on each wheel [N.m]."""
         return u[self._drive_index] / 2.0
 
     # -- outputs -------------------------------------------------------------------------
-    def assemble_outputs(self, model, t, x, acc, wheel) -> np.ndarray:
-        head = [model.speed, model.p["start_position"] + model.speed * t, float(wheel.derailed),
-                float(wheel.nadal_ratio_mean.max())]
+    def assemble_outputs(self, model, motion, x, acc, wheel, traction) -> np.ndarray:
+        """Output vector from the running ``motion`` (speed [m/s], position [m], friction
+        coefficient [1]), the state, the accelerations, the contact result and the
+        (len(AXLE_TRACTION_OUTPUTS), n_wheelsets) traction rows."""
+        speed, position, mu = motion
+        head = [speed, position, float(wheel.derailed), float(wheel.nadal_ratio_mean.max()), mu]
         # the offset is zero on the velocities: x - offset holds q (from equilibrium) and v
         qv = (x - model.equilibrium)[:2 * model.n_q]
         source = np.concatenate([head] + [getattr(wheel, f) for *_, f in WHEEL_OUTPUTS]
-                                + [qv, acc])
+                                + [qv, acc, traction.reshape(-1)])
         return source[self._output_index]

@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..common.adhesion import adhesion_coefficient
 from ..common.model import Model, Parameter, ParameterError, Variable
 from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
@@ -79,18 +80,26 @@ class BogieModel(Model):
         nw = self.n_wheelsets
         self.x_axles = np.array([p[f"axle{i}.x"] for i in range(1, nw + 1)])
         self.speed = p["speed"]
+        self.carbody = p["speed.source"] == "carbody"
         self.n_q = N_FRAME + (N_WS + 2) * nw
         self.n_mean = 2 * nw                 # running-mean Y/Q of every wheel (states)
         length = p["derailment.y_over_q_length"]
-        self._mean_rate = self.speed / length if length > 0.0 else 0.0   # [1/s]
+        self._mean_per_length = 1.0 / length if length > 0.0 else 0.0   # [1/m]
+        self._mean_rate = self.speed * self._mean_per_length             # [1/s]
+        self._friction_law = p["contact.friction_law"]
         self.contact = WheelRailContact(p, nw)
         self.io = BogieInterface(nw)
         self.input_specs = self.io.input_specs
         self.output_specs = self.io.output_specs
         self.state_specs = self._states()
-        self._gyro = p["wheelset.spin_inertia"] * self.speed / p["contact.rolling_radius"]
+        # Is V / r0 of the gyroscopic coupling: in the linear matrix at the constant speed,
+        # or added at each call at the car body's speed
+        self._gyro_per_speed = p["wheelset.spin_inertia"] / p["contact.rolling_radius"]
+        self._gyro = self._gyro_per_speed * self.speed
         self._mass = self._mass_vector()
         self._linear = self._linear_matrix()
+        self._motor = self._motor_matrix()
+        self._inertial = self._inertial_vector()
         # index array into x of the contact kinematics (rows WHEEL_ROWS of contact_forces:
         # wheelset coordinates, their rates, the wheel's spin rate), wheel order ws1 L, ws1 R,
         # ws2 L ...
@@ -134,9 +143,13 @@ class BogieModel(Model):
         rails = np.zeros((len(RAIL_ROWS), nwh))
         wheels = np.zeros((len(WHEEL_ROWS), nwh))
 
+        # at the speed of t = 0 (the car body's start value of its speed input, 0)
+        speed = self.motion(0.0, self.default_inputs())[0]
+        mu = self.friction(speed)
+
         def excess(z):
             wheels[WHEEL_ROWS.index("z")] = z
-            forces, _ = self.contact.wheel_loads(wheels, rails, self.speed)
+            forces, _ = self.contact.wheel_loads(wheels, rails, speed, None, mu)
             return forces[2].sum() / self.n_wheelsets - self.contact.axle_load
 
         z = -self.contact.static_penetration()
@@ -185,9 +198,11 @@ class BogieModel(Model):
         k_mat = np.zeros((nq, nq))
         c_mat = np.zeros((nq, nq))
         n_susp = N_FRAME + N_WS * nw
+        stiffness = [(p["primary.stiffness_x"], p["primary.stiffness_y"],
+                      p["primary.stiffness_z"] * p[f"axle{i}.primary_stiffness_z_factor"])
+                     for i in range(1, nw + 1)]
         ks, cs = primary_matrices(
-            self.x_axles, p["primary.half_spacing"],
-            (p["primary.stiffness_x"], p["primary.stiffness_y"], p["primary.stiffness_z"]),
+            self.x_axles, p["primary.half_spacing"], stiffness,
             (p["primary.damping_x"], p["primary.damping_y"], p["primary.damping_z"]))
         k_mat[:n_susp, :n_susp] = ks
         c_mat[:n_susp, :n_susp] = cs
@@ -195,7 +210,7 @@ class BogieModel(Model):
         k_mat[fx, fx] += p["frame.drawbar_stiffness"]
         c_mat[fx, fx] += p["frame.drawbar_damping"]
         kt, ct = p["axle.torsional_stiffness"], p["axle.torsional_damping"]
-        gyro = self._gyro
+        gyro = 0.0 if self.carbody else self._gyro
         for i in range(nw):
             a, b = n_susp + 2 * i, n_susp + 2 * i + 1
             for mat, val in ((k_mat, kt), (c_mat, ct)):
@@ -208,6 +223,59 @@ class BogieModel(Model):
             c_mat[roll, yaw] -= gyro      # I0 roll'' - Is (V/r0) yaw' = ...
             c_mat[yaw, roll] += gyro      # I0 yaw''  + Is (V/r0) roll' = ...
         return -np.hstack((k_mat, c_mat)) / self._mass[:, None]
+
+    def _motor_matrix(self) -> np.ndarray:
+        """Generalised forces per unit drive torque [1/m, 1] of each wheelset's motor
+        reaction (columns: wheelsets), over [frame (6), wheelsets (5 each), wheels' spin].
+
+        A nose-suspended motor (s = axle{i}.motor_side = +/-1, nose arm e) rests on its axle
+        and on the frame: the torque T on the wheelset is reacted by the nose, which pushes
+        the frame with s T / e at x_i + s e and the axle with -s T / e (Dumitru et al.,
+        eq 5: lambda0 F0 with lambda0 = r0 / e).  The pair is a couple -T on the bogie.  A
+        frame-mounted motor (s = 0) puts the reaction -T on the frame directly.  Pitch is
+        positive nose-down, so an upward force F at x gives the moment -x F.
+        """
+        p, nw = self.p, self.n_wheelsets
+        e = p["motor.nose_arm"]
+        mat = np.zeros((N_FRAME + (N_WS + 2) * nw, nw))
+        fz, fpitch = FRAME_DOF.index("z"), FRAME_DOF.index("pitch")
+        for i in range(nw):
+            s = p[f"axle{i + 1}.motor_side"]
+            if s == 0:
+                mat[fpitch, i] = -1.0
+                continue
+            nose = s / e
+            mat[fz, i] = nose
+            mat[fpitch, i] = -(self.x_axles[i] + s * e) * nose
+            mat[N_FRAME + N_WS * i + WHEELSET_DOF.index("z"), i] = -nose
+        return mat
+
+    def _inertial_vector(self) -> np.ndarray:
+        """Generalised forces per unit acceleration of the car body [kg, kg.m]: the frame
+        and the wheelsets are measured in the frame moving with the car body, so its
+        acceleration a puts -m a on their longitudinal coordinates and -(I/2) a / r0 on the
+        spin of every wheel (whose nominal rolling is V / r0)."""
+        p, nw = self.p, self.n_wheelsets
+        vec = np.zeros(N_FRAME + (N_WS + 2) * nw)
+        vec[FRAME_DOF.index("x")] = -p["frame.mass"]
+        vec[N_FRAME + N_WS * np.arange(nw) + WHEELSET_DOF.index("x")] = -p["wheelset.mass"]
+        vec[N_FRAME + N_WS * nw:] = -0.5 * p["wheelset.spin_inertia"] / p["contact.rolling_radius"]
+        return vec
+
+    def motion(self, t: float, u: np.ndarray) -> tuple[float, float, float]:
+        """Running speed V [m/s], acceleration [m/s2] and track position of the bogie
+        centre [m] at time ``t`` [s]: the constant speed, or the car body's."""
+        if self.carbody:
+            speed, accel, position = self.io.carbody(u)
+            return float(speed), float(accel), float(position) + self.p["start_position"]
+        return self.speed, 0.0, self.p["start_position"] + self.speed * t
+
+    def friction(self, speed: float) -> float | None:
+        """Friction coefficient of the creep law at ``speed`` [m/s] (None: the constant
+        contact.friction)."""
+        if self._friction_law == "constant":
+            return None
+        return adhesion_coefficient(speed, self._friction_law, self.p["contact.adhesion_factor"])
 
     def initial_state(self) -> np.ndarray:
         """The static equilibrium, with the frame and the wheelsets shifted laterally by
@@ -232,49 +300,84 @@ class BogieModel(Model):
         """Accelerations, the ContactResult with ``diagnostics`` (else None) and the
         (5, n_wheels) wheel forces."""
         io = self.io
+        speed, accel, _ = self.motion(t, u)
+        mu = self.friction(speed)
         wheels, rails = x[self._iwheels], io.rails(u)
         kappa, cant = io.curvature(u), io.cant(u)
         curved = bool(kappa.any() or cant.any())
         k_wheel = np.repeat(kappa, 2) if curved else None
         if diagnostics:
-            wheel = self.contact.evaluate(wheels, rails, self.speed, k_wheel)
+            wheel = self.contact.evaluate(wheels, rails, speed, k_wheel, mu)
             forces, spin_torque = wheel.wheelset_forces.T, wheel.spin_torque
         else:
             wheel = None
-            forces, spin_torque = self.contact.wheel_loads(wheels, rails, self.speed, k_wheel)
+            forces, spin_torque = self.contact.wheel_loads(wheels, rails, speed, k_wheel, mu)
         # generalised forces: frame loads; per wheelset the sum over its two wheels of
         # x, y, z, roll, yaw, minus the static load; the wheels' spin torques
         per_ws = self._sum_wheels @ forces.reshape(-1) - self._axle_loads
+        torques = io.drive_torques(u)
         gen = np.concatenate((io.frame_loads(u), per_ws,
                               spin_torque + io.wheel_drive_torques(u)))
+        if torques.any():
+            gen += self._motor @ torques
+        gyro = self._gyro_per_speed * speed
+        if self.carbody and accel:
+            gen += self._inertial * accel
         nqv = 2 * self.n_q
         q = x[:nqv] - self.equilibrium[:nqv]
         if curved:
             q = q.copy()
             q[self._ws_lat] += 0.5 * kappa * self.x_axles ** 2   # local track vs frame's
             q[self._ws_yaw] += kappa * self.x_axles
-            a_nc = self.speed ** 2 * kappa * np.cos(cant) + GRAVITY * np.sin(cant)
+            a_nc = speed ** 2 * kappa * np.cos(cant) + GRAVITY * np.sin(cant)
             gen[FRAME_DOF.index("y")] -= self._frame_lateral_mass * a_nc.mean()
             gen[self._ws_lat] -= self.p["wheelset.mass"] * a_nc
-            gen[self._ws_roll] += self._gyro * self.speed * kappa
+            gen[self._ws_roll] += gyro * speed * kappa
         acc = self._linear @ q + gen / self._mass
+        if self.carbody:
+            # gyroscopic coupling at the car body's speed (eqs 9, 11 of Mazilu 2009)
+            v = x[self.n_q:nqv]
+            acc[self._ws_roll] += gyro * v[self._ws_yaw] / self._mass[self._ws_roll]
+            acc[self._ws_yaw] -= gyro * v[self._ws_roll] / self._mass[self._ws_yaw]
         return acc, wheel, forces
 
     def derivatives(self, t, x, u):
         acc, _, forces = self._evaluate(t, x, u, diagnostics=False)
         nqv = 2 * self.n_q
         # running means of Y/Q: first-order lag, tau = L / V (frozen when L = 0)
-        mean_rate = (self._mean_rate * (self.contact.y_over_q(forces) - x[nqv:])
-                     if self._mean_rate else np.zeros(self.n_mean))
+        rate = (abs(self.motion(t, u)[0]) * self._mean_per_length if self.carbody
+                else self._mean_rate)
+        mean_rate = (rate * (self.contact.y_over_q(forces) - x[nqv:])
+                     if rate else np.zeros(self.n_mean))
         return np.concatenate((x[self.n_q:nqv], acc, mean_rate))
 
     def outputs(self, t, x, u):
         acc, wheel, _ = self._evaluate(t, x, u, diagnostics=True)
-        mean = x[2 * self.n_q:] if self._mean_rate > 0.0 else wheel.y_over_q
+        mean = x[2 * self.n_q:] if self._mean_per_length > 0.0 else wheel.y_over_q
         wheel.y_over_q_mean = mean
         wheel.nadal_ratio_mean = mean / self.contact.nadal
         wheel.derailed = wheel.unloaded or bool((wheel.nadal_ratio_mean > 1.0).any())
-        return self.io.assemble_outputs(self, t, x, acc, wheel)
+        speed, _, position = self.motion(t, u)
+        mu = self.friction(speed)
+        mu = self.contact.mu if mu is None else mu
+        return self.io.assemble_outputs(self, (speed, position, mu), x, acc, wheel,
+                                        self._traction(x, wheel, mu))
+
+    def _traction(self, x: np.ndarray, wheel, mu: float) -> np.ndarray:
+        """Rows of ``AXLE_TRACTION_OUTPUTS`` per wheelset: tractive force [N], slip velocity
+        [m/s], creepage [1], adhesion used [1], macro-slip flag [1]."""
+        nw = self.n_wheelsets
+        pairs = (nw, 2)
+        tractive = wheel.wheelset_forces[:, 0].reshape(pairs).sum(axis=1)
+        v = x[self.n_q:2 * self.n_q]
+        spin_rate = v[self._ispin].reshape(pairs).mean(axis=1)
+        ws_vx = v[N_FRAME + N_WS * np.arange(nw) + WHEELSET_DOF.index("x")]
+        slip = self.contact.r0 * spin_rate - ws_vx
+        creepage = -wheel.xi_x.reshape(pairs).mean(axis=1)
+        load = wheel.vertical_load.reshape(pairs).sum(axis=1)
+        used = np.abs(tractive) / np.maximum(mu * load, 1.0)
+        macro = (np.abs(creepage) > self.p["slip.macro_creepage"]).astype(float)
+        return np.array((tractive, slip, creepage, used, macro))
 
 
 class Y32BogieModel(BogieModel):

@@ -25,7 +25,17 @@ def bogie_parameters(n_wheelsets: int, positions: tuple[float, ...]) -> tuple[Pa
     p = [
         Parameter("speed", 66.22, "m/s", "Running speed V (constant while the bogie runs alone)",
                   low=0.5, high=150.0),
-        Parameter("start_position", 0.0, "m", "Track position of the bogie centre at t = 0",
+        Parameter("speed.source", "parameter", "1",
+                  "Where the running speed comes from: 'parameter' (constant, the parameter "
+                  "speed: a bogie running alone) or 'carbody' (the inputs carbody.speed, "
+                  "carbody.acceleration and carbody.position of a car body FMU that integrates "
+                  "the train's motion; the bogie's coordinates are then measured in the frame "
+                  "moving with the car body, whose acceleration puts inertial forces on every "
+                  "body of the bogie)", choices=("parameter", "carbody")),
+        Parameter("start_position", 0.0, "m",
+                  "Track position of the bogie centre at t = 0; with speed.source = 'carbody' "
+                  "the offset of the bogie centre ahead of the car body's reference point "
+                  "(its position is carbody.position + start_position)",
                   low=-1e6, high=1e6),
         Parameter("initial.lateral", 0.0, "m",
                   "Lateral displacement of the frame and every wheelset at t = 0, at rest (a "
@@ -94,8 +104,29 @@ def bogie_parameters(n_wheelsets: int, positions: tuple[float, ...]) -> tuple[Pa
                   "mm cycle with flange contact)", low=1e-4, high=0.05),
         Parameter("contact.flange_angle", 70.0 * _DEG, "rad",
                   "Flange angle delta_f (70 deg)", low=45.0 * _DEG, high=85.0 * _DEG),
-        Parameter("contact.friction", 0.36, "1", "Wheel-rail friction coefficient mu",
-                  low=0.0, high=1.0),
+        Parameter("contact.friction", 0.36, "1",
+                  "Wheel-rail friction coefficient mu of the creep law when contact.friction_law "
+                  "= 'constant'; always the friction of the Nadal limit of the derailment "
+                  "indicator", low=0.0, high=1.0),
+        Parameter("contact.friction_law", "constant", "1",
+                  "Friction coefficient of the creep law: 'constant' (contact.friction) or "
+                  "'curtius-kniffler' (contact.adhesion_factor x (0.161 + 7.5/(V_kmh + 44)), "
+                  "Dumitru et al. section 4: the adhesion of a driven axle)",
+                  choices=("constant", "curtius-kniffler")),
+        Parameter("contact.adhesion_factor", 1.0, "1",
+                  "Factor on the Curtius-Kniffler adhesion (mu_a(0) / 0.3315; Dumitru et al. "
+                  "Table 4 varies mu_a(0) from 0.34 to 0.486)", low=0.0, high=3.0),
+        Parameter("contact.creep_reference_speed", 0.1, "m/s",
+                  "Smallest speed the creepages are divided by: they stay finite at "
+                  "standstill, where the creep force becomes a viscous slip resistance "
+                  "(f11 / this speed) up to the friction limit", low=1e-3, high=10.0),
+        Parameter("slip.macro_creepage", 0.02, "1",
+                  "Mean longitudinal creepage of an axle's two treads above which the axle "
+                  "reports macro-slip (the creep force is saturated: the wheelset spins or "
+                  "slides)", low=1e-4, high=1.0),
+        Parameter("motor.nose_arm", 0.438, "m",
+                  "Distance e from the axle to the nose of a nose-suspended traction motor "
+                  "(Dumitru et al.: e = 0.438 m, lambda0 = r0/e = 1.427)", low=0.05, high=3.0),
         Parameter("contact.creep_law", "mazilu", "1",
                   "Creep force saturation: 'mazilu' (Mazilu 2009 eq 18) or "
                   "'johnson-vermeulen' (Bettaieb 2012)", choices=("mazilu", "johnson-vermeulen")),
@@ -129,22 +160,37 @@ def bogie_parameters(n_wheelsets: int, positions: tuple[float, ...]) -> tuple[Pa
         p.append(Parameter(f"axle{i}.x", positions[i - 1], "m",
                            f"Longitudinal position of wheelset {i} from the frame centre "
                            "(leading positive)", low=-10.0, high=10.0))
+        p.append(Parameter(f"axle{i}.primary_stiffness_z_factor", 1.0, "1",
+                           f"Factor on primary.stiffness_z for wheelset {i} (Dumitru et al.: "
+                           "c_a2 = 134e4 against c_a1 = c_a3 = 228e4 N/m)", low=0.0, high=100.0))
+        p.append(Parameter(f"axle{i}.motor_side", 0, "1",
+                           f"Traction motor of wheelset {i}: +1 nose-suspended with its nose "
+                           "ahead of the axle, -1 behind it (the nose pushes the frame with "
+                           "s T/e and the axle with -s T/e for a drive torque T, Dumitru et al. "
+                           "eq 5's lambda0 F0), 0 frame-mounted (the frame takes the reaction "
+                           "torque -T)", low=-1, high=1))
     return tuple(p)
 
 
 #: Y32 of Mazilu 2009: the defaults of ``bogie_parameters`` with 2a = 2.56 m.
 Y32_POSITIONS = (1.28, -1.28)
 
-#: Co-Co 060-EA bogie of Dumitru et al. (section 4): axle spacing a = 2.25 m, middle axle
-#: c = 0.05 m from the pivot, r0 = 0.625 m, 21 t per axle (Table 2: static axle load
-#: 21 000 daN).  Frame and wheelset inertias the paper does not give are typical values for
-#: a 24.5 t three-axle locomotive bogie (mb includes wheelsets and motors).
-COCO_060EA_POSITIONS = (2.25 + 0.05, 0.05, -2.25 + 0.05)
+#: Co-Co 060-EA bogie of Dumitru et al. (section 4): bogie 1 of the locomotive.  Axle
+#: spacings a = 2.25 m (axle 1-2) and b = 2.1 m (axle 2-3), the pivot at the axle centroid,
+#: c = (a - b)/3 = 0.05 m ahead of the middle axle (x = 2.20, -0.05, -2.15 m); r0 = 0.625 m; static axle load
+#: m_L g / 6 (the paper's 21 000 "daN" read as kgf); primary vertical c_a1 = c_a3 = 228e4,
+#: c_a2 = 134e4 N/m; nose-suspended motors (lambda0 = r0/e = 1.427), every nose ahead of its
+#: axle (the arrangement that gives Table 1's pattern, docs/dumitru_traction.md); bogie 2 is
+#: the mirror image (axle{1,2,3}.x = 2.15, 0.05, -2.20, motor_side -1) set in the scenario.
+#: m_b = 24.5 t per bogie: three 2.8 t wheelsets and 16.1 t of frame with the motors' sprung
+#: share.  The inertias the paper does not give are typical of a three-axle bogie; the
+#: adhesion follows Curtius-Kniffler.
+COCO_060EA_POSITIONS = (2.20, -0.05, -2.15)
 COCO_060EA = {
     "contact.rolling_radius": 0.625,
-    "static.axle_load": 210e3,
-    "frame.mass": 10.0e3,
-    "frame.roll_inertia": 8.0e3,
+    "static.axle_load": 126e3 * 9.80665 / 6.0,
+    "frame.mass": 16.1e3,
+    "frame.roll_inertia": 12.0e3,
     "frame.pitch_inertia": 30.0e3,
     "frame.yaw_inertia": 35.0e3,
     "wheelset.mass": 2.8e3,
@@ -152,4 +198,13 @@ COCO_060EA = {
     "wheelset.spin_inertia": 300.0,
     "primary.stiffness_z": 2.28e6,
     "primary.half_spacing": 1.05,
+    "axle2.primary_stiffness_z_factor": 134.0 / 228.0,
+    "axle1.motor_side": 1,
+    "axle2.motor_side": 1,
+    "axle3.motor_side": 1,
+    "contact.friction_law": "curtius-kniffler",
+    # the tangential contact is a stiff viscous slip resistance f11 / v below this speed: at
+    # 2 m/s its time constant (2 x 10^-5 s per m/s for the wheel spin) keeps the FMU's RK4 at
+    # 1e-4 s stable from standstill (docs/bogie.md, "Traction")
+    "contact.creep_reference_speed": 2.0,
 }

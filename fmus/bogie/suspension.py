@@ -43,17 +43,21 @@ def box_jacobians(x_axle: float, side: float, b: float) -> tuple[np.ndarray, np.
     return j_frame, j_wheelset
 
 
-def primary_matrices(x_axles, b: float, stiffness: tuple[float, float, float],
-                     damping: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
+def primary_matrices(x_axles, b: float, stiffness, damping) -> tuple[np.ndarray, np.ndarray]:
     """Stiffness and damping matrices [N/m, N.s/m and moment equivalents] of the primary
-    suspension over q = [frame (6), wheelset 1 (5), wheelset 2 (5), ...]."""
+    suspension over q = [frame (6), wheelset 1 (5), wheelset 2 (5), ...].
+
+    ``stiffness`` and ``damping`` are the (x, y, z) values per wheelset, one triple for all
+    wheelsets or one per wheelset (shape (n_wheelsets, 3))."""
     n_ws = len(x_axles)
     n = len(FRAME_DOF) + len(WHEELSET_DOF) * n_ws
     k_mat = np.zeros((n, n))
     c_mat = np.zeros((n, n))
-    k_box = np.diag(stiffness) / 2.0
-    c_box = np.diag(damping) / 2.0
+    stiffness = np.broadcast_to(np.asarray(stiffness, dtype=float), (n_ws, 3))
+    damping = np.broadcast_to(np.asarray(damping, dtype=float), (n_ws, 3))
     for i, x_axle in enumerate(x_axles):
+        k_box = np.diag(stiffness[i]) / 2.0
+        c_box = np.diag(damping[i]) / 2.0
         for side in (1.0, -1.0):
             j_frame, j_wheelset = box_jacobians(x_axle, side, b)
             jac = np.zeros((3, n))
