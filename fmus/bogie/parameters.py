@@ -175,16 +175,17 @@ def bogie_parameters(n_wheelsets: int, positions: tuple[float, ...]) -> tuple[Pa
 #: Y32 of Mazilu 2009: the defaults of ``bogie_parameters`` with 2a = 2.56 m.
 Y32_POSITIONS = (1.28, -1.28)
 
-#: Co-Co 060-EA bogie of Dumitru et al. (section 4): bogie 1 of the locomotive.  Axle
-#: spacings a = 2.25 m (axle 1-2) and b = 2.1 m (axle 2-3), the pivot at the axle centroid,
-#: c = (a - b)/3 = 0.05 m ahead of the middle axle (x = 2.20, -0.05, -2.15 m); r0 = 0.625 m;
-#: static axle load m_L g / 6 (the paper's 21 000 "daN" read as kgf); primary vertical
-#: c_a1 = c_a3 = 228e4, c_a2 = 134e4 N/m; nose-suspended motors (lambda0 = r0/e = 1.427),
-#: every nose ahead of its axle (the arrangement that gives Table 1's pattern, docs/dumitru_traction.md); bogie 2 is
-#: the mirror image (axle{1,2,3}.x = 2.15, 0.05, -2.20, motor_side -1) set in the scenario.
-#: m_b = 24.5 t per bogie: three 2.8 t wheelsets and 16.1 t of frame with the motors' sprung
-#: share.  The inertias the paper does not give are typical of a three-axle bogie; the
-#: adhesion follows Curtius-Kniffler.
+#: Co-Co 060-EA bogie of Dumitru et al. (section 4): bogie 1 of the locomotive.
+#: Axle spacings a = 2.25 m (axle 1-2) and b = 2.1 m (axle 2-3), the pivot at the axle
+#: centroid, c = (a - b)/3 = 0.05 m ahead of the middle axle (x = 2.20, -0.05, -2.15 m);
+#: r0 = 0.625 m; static axle load m_L g / 6 (the paper's 21 000 "daN" read as kgf);
+#: primary vertical c_a1 = c_a3 = 228e4, c_a2 = 134e4 N/m; nose-suspended motors
+#: (lambda0 = r0/e = 1.427), every nose ahead of its axle (the arrangement that gives
+#: Table 1's pattern, docs/dumitru_traction.md).  Bogie 2 is the mirror image
+#: (axle{1,2,3}.x = 2.15, 0.05, -2.20, motor_side -1), set in the scenario.  m_b = 24.5 t
+#: per bogie: three 2.8 t wheelsets and 16.1 t of frame with the motors' sprung share.
+#: The inertias the paper does not give are typical of a three-axle bogie; the adhesion
+#: follows Curtius-Kniffler.
 COCO_060EA_POSITIONS = (2.20, -0.05, -2.15)
 COCO_060EA = {
     "contact.rolling_radius": 0.625,
