@@ -59,6 +59,11 @@ PRODUCT_FMUS: dict[str, FmuSpec] = {s.name: s for s in (
             "Y32 bogie of Mazilu 2009 with Hertz tread and flange contact"),
     FmuSpec("CoCoBogie", "bogie.model", "CoCoBogieModel", ("bogie",),
             "Three-axle bogie of the Co-Co locomotive 060-EA (Dumitru et al.)"),
+    FmuSpec("Locomotive060EA", "locomotive.model", "Locomotive060EAModel", ("locomotive",),
+            "Car body of the Co-Co locomotive 060-EA (Dumitru et al.): secondary suspension, "
+            "drawbars, train motion and traction control"),
+    FmuSpec("CoachMessouci", "locomotive.model", "CoachMessouciModel", ("locomotive",),
+            "Passenger coach body of Messouci on two two-axle bogies, no traction"),
     FmuSpec("WheelLoads", "loads.wheel_loads", "WheelLoadsModel", ("loads",),
             "Constant wheel forces of a vehicle moving at constant speed (a track exciter)"),
 )}

@@ -1,0 +1,143 @@
+"""Inputs and outputs of the car body (names of the car-body-bogie interface,
+``docs/interfaces.md`` §5 and the car body spec).
+
+Per bogie B = 1, 2 the body reads the frame's motion (the bogie FMU's ``frame.*`` outputs),
+its wheels' vertical loads and the design curvature and cant at its pivot, and sends the
+secondary suspension's force and moment on the frame and the drive torque of every axle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..common.model import Variable
+from .secondary import DOF
+
+FRAME_MOTION = (
+    ("x", "m", "longitudinal displacement"), ("y", "m", "lateral displacement"),
+    ("z", "m", "vertical displacement"), ("roll", "rad", "roll angle"),
+    ("pitch", "rad", "pitch angle (+: front down)"), ("yaw", "rad", "yaw angle"),
+    ("vx", "m/s", "longitudinal velocity"), ("vy", "m/s", "lateral velocity"),
+    ("vz", "m/s", "vertical velocity"), ("roll_rate", "rad/s", "roll rate"),
+    ("pitch_rate", "rad/s", "pitch rate"), ("yaw_rate", "rad/s", "yaw rate"),
+)
+FRAME_LOADS = (
+    ("force_longitudinal", "N", "along x"), ("force_lateral", "N", "along y"),
+    ("force_vertical", "N", "along z, on top of the dead load"),
+    ("moment_roll", "N.m", "about x"), ("moment_pitch", "N.m", "about y"),
+    ("moment_yaw", "N.m", "about z"),
+)
+#: body coordinates (states) and their rates, with units
+BODY_DOF = (("y", "m"), ("z", "m"), ("roll", "rad"), ("pitch", "rad"), ("yaw", "rad"))
+BODY_RATES = (("vy", "m/s"), ("vz", "m/s"), ("roll_rate", "rad/s"),
+              ("pitch_rate", "rad/s"), ("yaw_rate", "rad/s"))
+SIDES = ("left", "right")
+
+
+class CarBodyInterface:
+    """Layout of the input and output vectors for ``n_axles`` axles per bogie.
+
+    ``static_axle_load`` [N] sets the start value of every wheel load input (half of it),
+    so a body whose inputs are not connected carries its static load.
+    """
+
+    def __init__(self, n_axles: int, static_axle_load: float):
+        self.n_axles = n = n_axles
+        ins: list[Variable] = []
+        self.frame_index = []          # per bogie: indices of its 12 frame inputs
+        self.load_index = []           # per bogie: (n, 2) indices of the wheel loads
+        self.curvature_index = []
+        self.cant_index = []
+        for b in (1, 2):
+            start = len(ins)
+            ins += [Variable(f"bogie{b}.frame.{name}", unit,
+                             f"Bogie {b} frame: {text} of its centre of gravity from its "
+                             "static place (track frame, measured from its local track)")
+                    for name, unit, text in FRAME_MOTION]
+            self.frame_index.append(np.arange(start, start + len(FRAME_MOTION)))
+            loads = []
+            for i in range(1, n + 1):
+                for side in SIDES:
+                    loads.append(len(ins))
+                    ins.append(Variable(
+                        f"bogie{b}.axle{i}.{side}.vertical_load", "N",
+                        f"Vertical load of the {side} wheel of axle {i} of bogie {b} on its "
+                        "rail (positive down; start value: half the static axle load, "
+                        f"{static_axle_load / 2.0:.6g} N, so an unconnected body is sane)",
+                        start=static_axle_load / 2.0))
+            self.load_index.append(np.array(loads).reshape(n, 2))
+            self.curvature_index.append(len(ins))
+            ins.append(Variable(f"bogie{b}.curvature", "1/m",
+                                f"Design curvature of the track at the pivot of bogie {b} "
+                                "(+: curving left)"))
+            self.cant_index.append(len(ins))
+            ins.append(Variable(f"bogie{b}.cant", "rad",
+                                f"Design cant of the track at the pivot of bogie {b} "
+                                "(+: left rail higher)"))
+        self.input_specs = tuple(ins)
+        self.all_loads = np.concatenate([ix.reshape(-1) for ix in self.load_index])
+        self.curvature_index = np.array(self.curvature_index)
+        self.cant_index = np.array(self.cant_index)
+
+        outs: list[Variable] = []
+        for b in (1, 2):
+            outs += [Variable(f"bogie{b}.frame.{name}", unit,
+                              f"Secondary suspension and traction rods on the frame of bogie "
+                              f"{b}, {text}, reduced to the frame's centre of gravity")
+                     for name, unit, text in FRAME_LOADS]
+            outs += [Variable(f"bogie{b}.axle{i}.drive_torque", "N.m",
+                              f"Drive torque on axle {i} of bogie {b}: its tractive force "
+                              "times wheel.radius (+: drives forward)") for i in range(1, n + 1)]
+            outs += [Variable(f"bogie{b}.axle{i}.tractive_force", "N",
+                              f"Tractive force at the rail the controller gives axle {i} of "
+                              f"bogie {b}") for i in range(1, n + 1)]
+        outs += [
+            Variable("vehicle.speed", "m/s", "Running speed V of the train (never negative)"),
+            Variable("vehicle.acceleration", "m/s2", "Longitudinal acceleration dV/dt of the "
+                     "train"),
+            Variable("vehicle.position", "m", "Track position of the car body centre"),
+        ]
+        outs += [Variable(f"body.{name}", unit, f"Car body {name} of its centre of gravity "
+                          "from the static equilibrium (track frame)") for name, unit in BODY_DOF]
+        outs += [Variable(f"body.{name}", unit, f"Car body {name}")
+                 for name, unit in BODY_RATES]
+        outs += [
+            Variable("body.lateral_acceleration", "m/s2", "Lateral acceleration of the car "
+                     "body's centre of gravity in the track plane, the uncompensated "
+                     "acceleration of a curve included (suspension force over body mass)"),
+            Variable("body.vertical_acceleration", "m/s2", "Vertical acceleration of the car "
+                     "body's centre of gravity"),
+            Variable("hook.force", "N", "Force F_h of the wagons on the draw hook (+: pulling "
+                     "back)"),
+            Variable("resistance.locomotive", "N", "Running resistance R_L of the vehicle "
+                     "itself (at rest: the part of the holding reaction)"),
+            Variable("resistance.wagons", "N", "Running resistance R_V of the wagons"),
+            Variable("resistance.total", "N", "Total running resistance R_L + R_V"),
+            Variable("traction.axle_force", "N", "Tractive force of the lightest-loaded axle: "
+                     "the force of every axle with equal distribution"),
+            Variable("traction.adhesion_coefficient", "1", "Adhesion coefficient mu_a(V) the "
+                     "controller uses"),
+            Variable("traction.design_axle_load", "N", "Design axle load Q_l = Q_min - k_d F of "
+                     "the lightest axle (Dumitru et al., Table 2)"),
+            Variable("traction.total_force", "N", "Sum of the tractive forces of all axles"),
+        ]
+        self.output_specs = tuple(outs)
+        assert len(DOF) == len(FRAME_LOADS)
+
+    def axle_loads(self, u: np.ndarray) -> np.ndarray:
+        """Measured load of every axle [N], bogie 1 axle 1 first: sum of its two wheels."""
+        return u[self.all_loads].reshape(-1, 2).sum(axis=1)
+
+    def assemble_outputs(self, frame_loads: np.ndarray, forces: np.ndarray, radius: float,
+                         motion: tuple, body: np.ndarray, extras: tuple) -> np.ndarray:
+        """Output vector from the (2, 6) ``frame_loads``, the tractive ``forces`` of the 2n
+        axles, ``motion`` (speed, acceleration, position), ``body`` (5 coordinates, 5 rates,
+        lateral and vertical acceleration) and ``extras`` (hook force, R_L, R_V, R, axle
+        force, mu_a, design load, total force)."""
+        n = self.n_axles
+        parts = []
+        for b in range(2):
+            f = forces[b * n:(b + 1) * n]
+            parts += [frame_loads[b], f * radius, f]
+        parts += [np.asarray(motion, dtype=float), body, np.asarray(extras, dtype=float)]
+        return np.concatenate(parts)

@@ -1,0 +1,191 @@
+"""A rigid car body on two bogies: secondary suspension, train motion, traction control.
+
+Coordinates (track frame of ``docs/interfaces.md``: x forward, y left, z up; small
+rotations, pitch + lowers the front), measured from the static equilibrium:
+
+* car body: y, z, roll, pitch, yaw of its centre of gravity (0, 0, ``body.cg_height``) and
+  their rates.  Its x is zero by definition: the train reference moves with the body;
+* train: position s and speed V >= 0 (``train.py``).
+
+The bogie frames are the bogie FMUs' states; their coordinates (inputs ``bogieB.frame.*``)
+are measured from their local track.  Equations::
+
+    m_c y''    = Q_y - m_c a_nc          a_nc = V^2 k cos(phi) + g sin(phi)
+    m_c z''    = Q_z                           (Bettaieb 2012, eq 2; mean k, phi of the pivots)
+    I_x roll'' = Q_roll
+    I_y pitch''= Q_pitch + F_h (h_c - H)       (the hook pulls back at H below the CG)
+    I_z yaw''  = Q_yaw
+
+Q = -(K q + C v) are the generalised forces of the secondary suspension and the traction
+rods (``secondary.py``) with q = [body, frame 1, frame 2]; in a curve frame B's lateral
+position and yaw are increased by k_B x_B^2 / 2 and k_B x_B (its local track against the
+body's), as the bogie model does for its wheelsets.  The longitudinal row of Q on the body
+is F_x of the train's equation of motion; the frames' rows are the forces sent to the
+bogies.  Dead-load (geometric) stiffness is not modelled: forces are deviations from the
+dead load, as in the bogie model.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..common.model import Model, Parameter, ParameterError, Variable
+from ..common.units import GRAVITY
+from .interface import BODY_DOF, BODY_RATES, CarBodyInterface
+from .parameters import (COACH_MESSOUCI, LOCOMOTIVE_060EA, STATIC_AXLE_LOAD_060EA,
+                         STATIC_AXLE_LOAD_COACH, carbody_parameters)
+from .secondary import DOF, N_DOF, SecondarySuspension, rods_active
+from .traction import TractionController
+from .train import TrainMotion
+
+N_BODY = len(BODY_DOF)           # body coordinates y, z, roll, pitch, yaw
+_PITCH = 3                       # index of pitch among them
+
+
+class CarBodyModel(Model):
+    """A car body on two bogies of ``n_axles_per_bogie`` axles (a class attribute: the
+    variables do not depend on parameter values)."""
+
+    name = "CarBody"
+    description = "Rigid car body on two bogies with secondary suspension, traction rods, " \
+                  "train motion and traction control"
+    n_axles_per_bogie = 3
+    #: complete parameter set giving the defaults
+    parameter_set: dict = LOCOMOTIVE_060EA
+    #: static load of one axle [N]: start value of the wheel load inputs (twice each)
+    static_axle_load = STATIC_AXLE_LOAD_060EA
+
+    @classmethod
+    def parameter_specs(cls) -> tuple[Parameter, ...]:
+        return carbody_parameters(cls.parameter_set)
+
+    # -- set-up --------------------------------------------------------------------------
+    def _build(self) -> None:
+        p = self.p
+        self._check_combinations()
+        n = self.n_axles_per_bogie
+        self.io = CarBodyInterface(n, self.static_axle_load)
+        self.input_specs = self.io.input_specs
+        self.output_specs = self.io.output_specs
+        self.state_specs = self._states()
+        self.suspension = SecondarySuspension(p)
+        self.train = TrainMotion(p)
+        self.traction = TractionController(p, 2 * n)
+        self._mass = np.array([p["body.mass"], p["body.mass"], p["body.roll_inertia"],
+                               p["body.pitch_inertia"], p["body.yaw_inertia"]])
+        self._hook_arm = p["body.cg_height"] - p["hook.height"]   # h_c - H [m]
+        self._radius = p["wheel.radius"]
+        self._gen_x, self._gen_u = self._force_matrices()
+
+    def _check_combinations(self) -> None:
+        """Non-physical combinations of parameters that are each within range."""
+        p = self.p
+        half = p["pivot.half_distance"]
+        if rods_active(p):
+            d, d1 = p["traction_rod.body_span"], p["traction_rod.bogie_span"]
+            if d <= d1:
+                raise ParameterError(
+                    f"parameter 'traction_rod.body_span' = {d!r} must exceed "
+                    f"'traction_rod.bogie_span' = {d1!r} while the traction rods are on "
+                    "(traction_rod.stiffness or traction_rod.damping > 0): the rods must "
+                    "slope from the body pins outside to the frame pins inside")
+            if d / 2.0 >= half:
+                raise ParameterError(
+                    f"parameter 'traction_rod.body_span' = {d!r} must be below twice "
+                    f"'pivot.half_distance' = {2.0 * half!r} m: the two bogies' rods overlap")
+        a_s = p["secondary.half_spacing_x"]
+        if a_s >= half:
+            raise ParameterError(
+                f"parameter 'secondary.half_spacing_x' = {a_s!r} must be below "
+                f"'pivot.half_distance' = {half!r} m: the two bogies' springs overlap")
+        if p["traction.mode"] == "force" and p["traction.force"] > p["traction.max_force"]:
+            raise ParameterError(
+                f"parameter 'traction.force' = {p['traction.force']!r} exceeds "
+                f"'traction.max_force' = {p['traction.max_force']!r} N in 'force' mode")
+
+    def _states(self) -> tuple[Variable, ...]:
+        pos = [Variable(f"body.{d}", u, f"Car body {d} (from static equilibrium)")
+               for d, u in BODY_DOF]
+        vel = [Variable(f"body.{d}", u, f"Car body {d}") for d, u in BODY_RATES]
+        train = [Variable("train.position", "m", "Track position s of the car body centre",
+                          self.p["start_position"]),
+                 Variable("train.speed", "m/s", "Running speed V of the train",
+                          self.p["initial.speed"])]
+        return tuple(pos + vel + train)
+
+    def _force_matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """Q = G_x x + G_u u: the 18 generalised forces of the suspension on [body, frame 1,
+        frame 2] as linear maps of the state and the inputs (the curvature offsets of the
+        frames folded into the curvature inputs' columns)."""
+        k_mat, c_mat = self.suspension.stiffness, self.suspension.damping
+        body = slice(1, 1 + N_BODY)          # body y ... yaw (x is not a coordinate)
+        g_x = np.zeros((k_mat.shape[0], self.n_states))
+        g_x[:, :N_BODY] = -k_mat[:, body]
+        g_x[:, N_BODY:2 * N_BODY] = -c_mat[:, body]
+        g_u = np.zeros((k_mat.shape[0], len(self.input_specs)))
+        for b, xb in enumerate(self.suspension.pivots):
+            cols = slice(N_DOF * (1 + b), N_DOF * (2 + b))
+            idx = self.io.frame_index[b]
+            g_u[:, idx[:N_DOF]] = -k_mat[:, cols]
+            g_u[:, idx[N_DOF:]] = -c_mat[:, cols]
+            y_col = N_DOF * (1 + b) + DOF.index("y")
+            yaw_col = N_DOF * (1 + b) + DOF.index("yaw")
+            g_u[:, self.io.curvature_index[b]] = -(k_mat[:, y_col] * 0.5 * xb ** 2
+                                                   + k_mat[:, yaw_col] * xb)
+        return g_x, g_u
+
+    # -- equations -----------------------------------------------------------------------
+    def suspension_forces(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Generalised forces of the secondary suspension and rods [N, N.m]: on the body
+        (x, y, z, roll, pitch, yaw at its CG), frame 1 and frame 2 (at their CGs)."""
+        return self._gen_x @ x + self._gen_u @ u
+
+    def _evaluate(self, x: np.ndarray, u: np.ndarray):
+        gen = self.suspension_forces(x, u)
+        speed = max(x[2 * N_BODY + 1], 0.0)
+        accel, r_loco, r_wagons, hook = self.train.motion(speed, gen[0])
+        io = self.io
+        kappa = 0.5 * (u[io.curvature_index[0]] + u[io.curvature_index[1]])
+        cant = 0.5 * (u[io.cant_index[0]] + u[io.cant_index[1]])
+        a_nc = speed * speed * kappa * math.cos(cant) + GRAVITY * math.sin(cant)
+        acc = gen[1:1 + N_BODY] / self._mass
+        acc[0] -= a_nc
+        acc[_PITCH] += hook * self._hook_arm / self._mass[_PITCH]
+        return gen, acc, speed, accel, a_nc, (hook, r_loco, r_wagons)
+
+    def derivatives(self, t, x, u):
+        _, acc, speed, accel, _, _ = self._evaluate(x, u)
+        return np.concatenate((x[N_BODY:2 * N_BODY], acc, (speed, accel)))
+
+    def outputs(self, t, x, u):
+        gen, acc, speed, accel, a_nc, (hook, r_loco, r_wagons) = self._evaluate(x, u)
+        loads = self.io.axle_loads(u)
+        forces, mu = self.traction.forces(t, speed, loads)
+        lightest = int(np.argmin(loads))
+        design = loads[lightest] - self.traction.reserve * forces[lightest]
+        body = np.concatenate((x[:2 * N_BODY], (acc[0] + a_nc, acc[1])))
+        extras = (hook, r_loco, r_wagons, r_loco + r_wagons, forces[lightest], mu, design,
+                  forces.sum())
+        return self.io.assemble_outputs(gen[N_DOF:].reshape(2, N_DOF), forces, self._radius,
+                                        (speed, accel, x[2 * N_BODY]), body, extras)
+
+
+class Locomotive060EAModel(CarBodyModel):
+    """The car body of the Co-Co electric locomotive 060-EA (Dumitru et al., section 4)."""
+
+    name = "Locomotive060EA"
+    description = ("Car body of the Co-Co locomotive 060-EA (Dumitru et al.): secondary "
+                   "suspension, drawbars, train of 1500 t and adhesion traction control")
+
+
+class CoachMessouciModel(CarBodyModel):
+    """The passenger coach body of Messouci on two two-axle bogies, no traction."""
+
+    name = "CoachMessouci"
+    description = ("Passenger coach body of Messouci on two two-axle bogies: secondary "
+                   "suspension with anti-yaw stiffness, no traction")
+    n_axles_per_bogie = 2
+    parameter_set = COACH_MESSOUCI
+    static_axle_load = STATIC_AXLE_LOAD_COACH

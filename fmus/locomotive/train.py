@@ -1,0 +1,64 @@
+"""The train's longitudinal motion and running resistance (Dumitru et al., section 4).
+
+The train reference moves with the car body at the speed V >= 0.  Its equation of motion
+(Dumitru et al.'s eq 18, with the inertia of the bogies left to the bogie FMUs)::
+
+    (m_c + m_rot + m_V (1 + gamma)) dV/dt = F_x - R_L(V) - R_V(V)
+
+    R_L = R_L0 + R_L2 V^2                    (the vehicle's own resistance)
+    R_V = m_V g (r_V0 + r_V2 V^2)            (the wagons')
+
+F_x is the longitudinal force of both bogies' secondary suspension and traction rods on the
+body; m_rot the locomotive's rotating parts not carried by the bogie FMUs; gamma the
+wagons' rotating-mass coefficient.  The wagons hang on the hook with the force
+
+    F_h = m_V (1 + gamma) dV/dt + R_V,
+
+which acts backwards on the body at the hook height.  R_L acts at the body's centre of
+gravity (no pitch moment).
+
+Standstill: resistance never pushes the train backwards.  At V <= 0, unless F_x exceeds the
+resistance R(0), dV/dt = 0 and the resistances are the reactions that hold the train:
+R_L and R_V scaled by F_x / R(0) (so an unpowered train at rest has no hook force).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+from ..common.units import GRAVITY
+
+
+class TrainMotion:
+    """Running resistance and longitudinal acceleration of the train."""
+
+    def __init__(self, params: Mapping[str, Any]):
+        p = params
+        self.loco_constant = p["locomotive.resistance_constant"]        # [N]
+        self.loco_quadratic = p["locomotive.resistance_quadratic"]      # [N.s2/m2]
+        weight = p["wagons.mass"] * GRAVITY
+        self.wagon_constant = weight * p["wagons.resistance_constant"]  # [N]
+        self.wagon_quadratic = weight * p["wagons.resistance_quadratic"]  # [N.s2/m2]
+        #: mass of the wagons with their rotating parts [kg]
+        self.wagon_inertia = p["wagons.mass"] * (1.0 + p["wagons.rotating_mass_coefficient"])
+        #: everything the longitudinal equation accelerates [kg]
+        self.inertia = p["body.mass"] + p["locomotive.rotating_mass"] + self.wagon_inertia
+        self.standstill_resistance = self.loco_constant + self.wagon_constant   # R(0) [N]
+
+    def resistance(self, speed: float) -> tuple[float, float]:
+        """R_L and R_V [N] at ``speed`` [m/s] (>= 0) while running."""
+        v2 = speed * speed
+        return (self.loco_constant + self.loco_quadratic * v2,
+                self.wagon_constant + self.wagon_quadratic * v2)
+
+    def motion(self, speed: float, force: float) -> tuple[float, float, float, float]:
+        """dV/dt [m/s2], R_L, R_V and the hook force F_h [N] at ``speed`` [m/s] under the
+        longitudinal force ``force`` [N] of the bogies on the body."""
+        if speed > 0.0 or force > self.standstill_resistance:
+            r_loco, r_wagons = self.resistance(max(speed, 0.0))
+            accel = (force - r_loco - r_wagons) / self.inertia
+            return accel, r_loco, r_wagons, self.wagon_inertia * accel + r_wagons
+        # held at rest: the resistances react F_x
+        share = force / self.standstill_resistance if self.standstill_resistance > 0.0 else 0.0
+        r_wagons = share * self.wagon_constant
+        return 0.0, share * self.loco_constant, r_wagons, r_wagons
