@@ -8,6 +8,7 @@
                    [--scheduler ADDRESS]
     railcosim curving [SCENARIO] --radius R [--cant PHI] [--speed V] [--sweep R1,R2,...]
                       [--vary PARAMETER=v1,v2,...]
+    railcosim loadtransfer SCENARIO [--force F0] [--output DIR]
     railcosim validate
     railcosim info FMU
 
@@ -119,6 +120,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--track", default="track")
     p.add_argument("--out", type=Path, default=None, help="output folder")
 
+    p = sub.add_parser("loadtransfer", help="axle-load transfer of a locomotive under "
+                                            "traction: quasi-static coefficients, gallop "
+                                            "frequency and the dynamic reserve of a start")
+    p.add_argument("scenario", type=Path, help="scenario with a car body and its two bogies")
+    p.add_argument("--force", type=float, default=55e3,
+                   help="tractive force F0 per axle [N] (default 55000)")
+    p.add_argument("--output", type=Path, default=None,
+                   help="output folder (default: results/loadtransfer/<scenario stem>)")
+
     sub.add_parser("validate", help="fmpy validation of every built FMU")
 
     p = sub.add_parser("info", help="variables, units and descriptions of an FMU")
@@ -129,7 +139,8 @@ def main(argv: list[str] | None = None) -> int:
                         format="%(message)s", stream=sys.stderr)
     try:
         return {"build": _build, "run": _run, "stability": _stability, "hopf": _hopf,
-                "curving": _curving, "validate": _validate, "info": _info}[args.command](args)
+                "curving": _curving, "loadtransfer": _loadtransfer, "validate": _validate,
+                "info": _info}[args.command](args)
     except CosimError as err:
         print(f"railcosim {args.command}: {err}", file=sys.stderr)
         return 2
@@ -322,6 +333,12 @@ def _curving(args) -> int:
     for path in files:
         print(f"wrote {path}")
     return 0 if all(r.converged for r in results) else 1
+
+
+def _loadtransfer(args) -> int:
+    from . import loadtransfer_report
+
+    return loadtransfer_report.command(args.scenario, args.force, args.output)
 
 
 def _validate(args) -> int:
