@@ -77,7 +77,21 @@ def bogie_on_track() -> Scenario:
     return scenario
 
 
+def locomotive() -> Scenario:
+    """The 060-EA car body FMU with its two bogie FMUs on the six-axle rigid track
+    (scenarios/loco_060EA_traction_step.toml): the traction step at 0.1 s, cut to 0.3 s."""
+    scenario = load_scenario(ROOT / "scenarios" / "loco_060EA_traction_step.toml")
+    scenario.simulation.stop_time = 0.3
+    scenario.output.decimation = 1
+    scenario.output.signals = ["loco.body.pitch", "loco.hook.force",
+                               "loco.bogie1.frame.force_longitudinal",
+                               "bogie1.axle1.left.vertical_load", "bogie1.frame.x",
+                               "bogie2.axle3.tractive_force"]
+    return scenario
+
+
 @pytest.mark.parametrize("case, make", [("oscillator", oscillator),
+                                        ("locomotive", locomotive),
                                         ("oscillator_euler", oscillator_euler),
                                         ("default", default_short),
                                         ("bogie", bogie_on_track)])
