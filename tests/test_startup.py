@@ -16,6 +16,7 @@ from fmus.common.integrators import METHODS
 from master import load_scenario, simulate
 from master import loadtransfer as lt
 from master import loadtransfer_dynamics as dyn
+from master.analytic.dumitru_tables import TABLE2, TABLE3
 from master.analytic.dumitru_traction import DAN
 
 from conftest import ROOT
@@ -154,10 +155,12 @@ def test_table2_at_standstill(start_run):
     mean = {k: r[k][window].mean() for k in ("loco.resistance.total", "loco.traction.axle_force",
                                              "loco.traction.design_axle_load",
                                              "loco.vehicle.acceleration")}
-    assert mean["loco.resistance.total"] == pytest.approx(2696 * DAN, rel=0.005)
-    assert mean["loco.traction.axle_force"] == pytest.approx(5405 * DAN, rel=0.03)
-    assert mean["loco.traction.design_axle_load"] == pytest.approx(16307 * DAN, rel=0.03)
-    assert mean["loco.vehicle.acceleration"] == pytest.approx(0.158, rel=0.03)
+    v0, r, fa, _, _, _, ql, _ = TABLE2[0]
+    assert v0 == 0.0
+    assert mean["loco.resistance.total"] == pytest.approx(r * DAN, rel=0.005)
+    assert mean["loco.traction.axle_force"] == pytest.approx(fa * DAN, rel=0.03)
+    assert mean["loco.traction.design_axle_load"] == pytest.approx(ql * DAN, rel=0.03)
+    assert mean["loco.vehicle.acceleration"] == pytest.approx(TABLE3[0], rel=0.03)
 
 
 def test_scenario_reserve_is_the_calculators():
