@@ -450,22 +450,23 @@ def elements(loco: PlanarLocomotive) -> list[Element]:
     return out
 
 
-def stiffness_matrix(loco: PlanarLocomotive, kinds=None) -> np.ndarray:
-    """K [N/m, N, N.m] of the springs of the given kinds (all by default)."""
-    K = np.zeros((N_DOF, N_DOF))
+def _assemble(loco: PlanarLocomotive, field: str, kinds) -> np.ndarray:
+    """Sum over the elements of the given kinds (all by default) of ``field`` G G^T."""
+    out = np.zeros((N_DOF, N_DOF))
     for e in elements(loco):
         if kinds is None or e.kind in kinds:
-            K += e.stiffness * np.outer(e.G, e.G)
-    return K
+            out += getattr(e, field) * np.outer(e.G, e.G)
+    return out
+
+
+def stiffness_matrix(loco: PlanarLocomotive, kinds=None) -> np.ndarray:
+    """K [N/m, N, N.m] of the springs of the given kinds (all by default)."""
+    return _assemble(loco, "stiffness", kinds)
 
 
 def damping_matrix(loco: PlanarLocomotive, kinds=None) -> np.ndarray:
     """C [N.s/m, ...] of the dampers of the given kinds (all by default)."""
-    C = np.zeros((N_DOF, N_DOF))
-    for e in elements(loco):
-        if kinds is None or e.kind in kinds:
-            C += e.damping * np.outer(e.G, e.G)
-    return C
+    return _assemble(loco, "damping", kinds)
 
 
 def traction_load(loco: PlanarLocomotive) -> np.ndarray:
