@@ -433,7 +433,7 @@ def test_bad_parameters_name_the_parameter():
         Locomotive060EAModel({"traction_rod.body_span": 2.0})
     Locomotive060EAModel({"traction_rod.body_span": 2.0, **RODS_OFF})      # no rods: fine
     with pytest.raises(ParameterError, match="traction.force"):
-        Locomotive060EAModel({"traction.mode": "force", "traction.force": 80e3})
+        Locomotive060EAModel({"traction.mode": "force", "traction.force": 95e3})
     with pytest.raises(ParameterError, match="secondary.half_spacing_x"):
         CoachMessouciModel({"secondary.half_spacing_x": 4.99, "pivot.half_distance": 4.5})
     with pytest.raises(ParameterError, match="unknown"):

@@ -16,7 +16,8 @@ from fmus.common.integrators import METHODS
 from master import load_scenario, simulate
 from master import loadtransfer as lt
 from master import loadtransfer_dynamics as dyn
-from master.analytic.dumitru_tables import TABLE2, TABLE3
+from fmus.common.adhesion import CURTIUS_KNIFFLER_STANDSTILL
+from master.analytic.dumitru_tables import TABLE2, TABLE3, TABLE4
 from master.analytic.dumitru_traction import DAN
 
 from conftest import ROOT
@@ -161,6 +162,30 @@ def test_table2_at_standstill(start_run):
     assert mean["loco.traction.axle_force"] == pytest.approx(fa * DAN, rel=0.03)
     assert mean["loco.traction.design_axle_load"] == pytest.approx(ql * DAN, rel=0.03)
     assert mean["loco.vehicle.acceleration"] == pytest.approx(TABLE3[0], rel=0.03)
+
+
+def test_table4_at_the_highest_adhesion(fmu_dir, run_dir):
+    """Dumitru et al. Table 4's last row (mu_a = 0.486 at V = 0, the largest force of the
+    paper): F_a and Q_l within 3 % (means over 1.6 to 3.0 s, as at V = 0 above)."""
+    mu, fa, ql = TABLE4[-1]
+    factor = mu / CURTIUS_KNIFFLER_STANDSTILL
+    sc = load_scenario(STARTUP)
+    sc.simulation.stop_time = 3.0
+    sc.output.decimation = 10
+    sc.output.signals = ["loco.traction.axle_force", "loco.traction.design_axle_load",
+                         "loco.traction.adhesion_coefficient", "bogie1.axle1.macro_slip"]
+    sc.component("loco").parameters["traction.adhesion_factor"] = factor
+    for bogie in ("bogie1", "bogie2"):
+        sc.component(bogie).parameters["contact.adhesion_factor"] = factor
+    run = simulate(sc, run_dir)
+    assert run.completed, run.error
+    r = run.results
+    window = r["time"] >= 1.6
+    assert r["loco.traction.adhesion_coefficient"][0] == pytest.approx(mu)
+    assert r["loco.traction.axle_force"][window].mean() == pytest.approx(fa * DAN, rel=0.03)
+    assert r["loco.traction.design_axle_load"][window].mean() == pytest.approx(ql * DAN,
+                                                                               rel=0.03)
+    assert r["bogie1.axle1.macro_slip"].max() == 0.0
 
 
 def test_scenario_reserve_is_the_calculators():

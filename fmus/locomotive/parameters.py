@@ -112,7 +112,7 @@ LOCOMOTIVE_060EA: dict[str, Any] = {
     "traction.adhesion_factor": 1.0,
     "traction.dynamic_reserve": 0.0,
     "traction.distribution": "equal",
-    "traction.max_force": 70e3,
+    "traction.max_force": 90e3,
 }
 
 # ---- Messouci, "Notations and parameters for example vehicle" ----------------------
@@ -289,7 +289,8 @@ _SPECS: tuple[tuple, ...] = (
     ("traction.distribution", "1", "'equal': every axle gets the force of the lightest axle "
      f"({_D}); 'individual': each axle its own", None, None, DISTRIBUTIONS),
     ("traction.max_force", "N", "Largest tractive force per axle the drive gives (060-EA: "
-     "chosen, 70 kN, 1.3 x the adhesion-limited F_a of Table 2 at V = 0; coach: no motors)",
+     "chosen, 90 kN, above every adhesion-limited force of Dumitru et al., Table 4's 7170 "
+     "daN = 70.3 kN at mu_a = 0.486 included; coach: no motors)",
      0.0, 1e6),
 )
 
