@@ -25,6 +25,14 @@ its own mass plus ``static.carried_lateral_share`` of the dead load it carries; 
 gyroscopic roll moment includes the track's yaw rate V k.  The rates of k and phi (a
 transition) are not inputs: their small inertial and damping terms are neglected.
 
+Under a car body (``speed.source = "carbody"``) the speed, acceleration and position come
+from the car body's inputs: every speed-dependent term uses V(t), and the car body's
+acceleration a puts -m a on the frame's and the wheelsets' longitudinal coordinates and
+-(Is/2) a / r0 on every wheel's spin (the coordinates are measured in the frame moving with
+the car body).  A drive torque T on wheelset i is reacted through its traction motor: a
+nose-suspended one (``axle{i}.motor_side`` s = +/-1, nose arm e) pushes the frame with
+s T / e at x_i + s e and the axle with -s T / e (Dumitru et al., eq 5's lambda0 F0).
+
 Derailment indicator: a wheel unloaded (its tread normal force below
 ``derailment.unload_fraction`` of the static wheel load, Mazilu 2009's criterion), or a
 wheel's Y/Q, averaged over the running length ``derailment.y_over_q_length`` (2 m, as EN 14363
