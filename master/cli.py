@@ -24,7 +24,7 @@ import sys
 from pathlib import Path
 
 from . import build
-from .errors import CosimError
+from .errors import CosimError, ScenarioError
 
 DEFAULT_SCENARIO = (Path(__file__).resolve().parent.parent / "scenarios"
                     / "y32_defect_2.1mm.toml")
@@ -107,7 +107,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("scenario", nargs="?", type=Path, default=None)
     p.add_argument("--radius", type=float, default=None,
                    help="curve radius [m], + curving left (default: the scenario's design)")
-    p.add_argument("--cant", type=float, default=0.0, help="cant angle [rad], + left rail up")
+    p.add_argument("--cant", type=float, default=None,
+                   help="cant angle [rad], + left rail up (default: the cant of the scenario's "
+                        "constant curve, 0 if it has none)")
     p.add_argument("--speed", type=float, default=None, help="speed [m/s] (default: the "
                                                              "scenario's)")
     p.add_argument("--sweep", default=None,
@@ -293,6 +295,11 @@ def _curving(args) -> int:
         radii = [args.radius]
     else:
         radii = [curving.scenario_radius(scenario, args.track)]
+    if args.cant is None:
+        try:
+            args.cant = curving.scenario_cant(scenario, args.track)
+        except ScenarioError:
+            args.cant = 0.0
     if args.vary:
         if args.sweep:
             raise ValueError("--vary and --sweep: sweep one thing at a time")
