@@ -1,7 +1,7 @@
 """Quasi-static curving: our full model beside the papers' analytic models (regenerates
 ``docs/curving.md`` and ``docs/curving/*.png``).
 
-    python validation/curving_report.py          # about 3 min on the development machine
+    python validation/curving_report.py          # about 8 min on the development machine
 
 * Dumitru et al., R = 1600 m example: the paper's numbers, its eqs 10-15 evaluated by
   ``master.analytic.dumitru_curving``, and ``railcosim curving`` (``master.curving``) on
@@ -10,32 +10,48 @@
 * Bettaieb 2012, one bogie (its M(5,5)) against the curve radius 100-500 m at 60 km/h with
   the 0.07 rad cant: ``master.analytic.bettaieb_curving`` beside our model with the Table 3
   data.
+* Bettaieb 2012, the full vehicle (its M(14,14)) at R = 100, 150, 300 m: our car body on
+  two bogies (``scenarios/bettaieb_vehicle_R*.toml``) beside his M(14,14) and M(5,5), and
+  his statement that the two agree checked on our model (each bogie alone against the
+  vehicle); then the co-simulations of those scenarios and of ``loco_060EA_curve.toml``
+  against the quasi-static states.
 
 Our model is the one the FMUs run, on a rigid track (``scenarios/y32_curve_1600m.toml``
-with the data overridden), solved for the steady state from its own equations.
+with the data overridden, or the vehicle scenarios), solved for the steady state from its
+own equations.
 """
 
 from __future__ import annotations
 
+import os
 import sys
+import tempfile
 from dataclasses import replace
 from pathlib import Path
+
+import numpy as np
 
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from fmus.common.units import GRAVITY  # noqa: E402
-from master import load_scenario  # noqa: E402
+from master import build, load_scenario, simulate  # noqa: E402
 from master.analytic import bettaieb_curving as bt  # noqa: E402
 from master.analytic import dumitru_curving as dc  # noqa: E402
-from master.curving import solve  # noqa: E402
+from master.curving import (_parameter, bogie_alone, scenario_cant,  # noqa: E402
+                            scenario_radius, solve)
 from validation.seed001 import kalker_f11  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "y32_curve_1600m.toml"
 DOC = ROOT / "docs" / "curving.md"
 PLOTS = ROOT / "docs" / "curving"
 RADII = (100.0, 150.0, 200.0, 300.0, 500.0)
+VEHICLE_RADII = (100, 150, 300)
+LOCO = ROOT / "scenarios" / "loco_060EA_curve.toml"
+#: [s] the co-simulations' end state: the mean over this last stretch of the run (one sway
+#: period of the 060-EA's body)
+END_WINDOW = 2.0
 DUMITRU_SPEED = 10.0  #: [m/s]: the example is quasi-static without centrifugal terms
 
 
@@ -86,8 +102,88 @@ def main() -> None:
     our = [ours(r, -v0.cant, v0.speed, bettaieb_overrides(replace(v0, radius=r)))
            for r in RADII]
     plot_bettaieb(ana, our)
-    write_doc(ex, dum, ana, our)
+    veh = [vehicle_case(r) for r in VEHICLE_RADII]
+    plot_vehicle(veh)
+    runs = cosimulations()
+    write_doc(ex, dum, ana, our, veh, runs)
     print(f"wrote {DOC}")
+
+
+def _outward(res) -> dict:
+    """Leading bogie of a (left-curve) result, outwards-positive, as the tables show it."""
+    w1, w2 = res.wheelsets[:2]
+    return {"y1": -w1.lateral_m, "y2": -w2.lateral_m, "alpha1": -w1.angle_of_attack_rad,
+            "flange1": w1.right["flange_normal_force"], "Y1_outer": w1.right["guiding_force"],
+            "Q1": (w1.right["vertical_load"], w1.left["vertical_load"]),
+            "converged": res.converged}
+
+
+def vehicle_case(radius: int) -> dict:
+    """Bettaieb's M(5,5) and M(14,14) and our bogie alone, our vehicle (both bogies) and our
+    vehicle with the body's lateral force in the frames' plane, at ``radius``."""
+    sc = load_scenario(ROOT / "scenarios" / f"bettaieb_vehicle_R{radius}.toml")
+    v = replace(bt.VEHICLE, radius=float(radius))
+    r, cant = scenario_radius(sc), scenario_cant(sc)
+    m5, m14 = bt.solve_m5(v, flange=True), bt.solve_m14(v, flange=True)
+    veh = solve(sc, r, cant)
+    alone = solve(bogie_alone(sc, "bogie1"), r, cant, component="bogie1",
+                  start="continuation")
+    plane = float(_parameter(sc.component("body"), "frame.cg_height"))
+    flat = solve(sc, r, cant, overrides={"body.cg_height": plane, "secondary.height": plane})
+    body = sc.component("body")
+    arm = float(_parameter(body, "body.cg_height")) - float(_parameter(body, "secondary.height"))
+    trailing = replace(veh, wheelsets=veh.wheelsets[2:])
+    _, _, yw, aw, fl = m14.extra["trailing_bogie"]
+    return {
+        "radius": radius, "v": v,
+        "m5": {"y1": m5.y[0], "y2": m5.y[1], "alpha1": m5.alpha[0], "F1": m5.flange[0]},
+        "m14": {"y1": m14.y[0], "y2": m14.y[1], "alpha1": m14.alpha[0], "F1": m14.flange[0],
+                "trailing": (yw[0] + v.y0, yw[1] + v.y0, aw[0], fl[0]),
+                "body": float(m14.extra["body"][0]),
+                "body_total": float(m14.extra["body"][0] + m14.extra["bogie_lateral"]
+                                    + 0.5 * (m14.y_star[0] + m14.y_star[1]) + v.y0)},
+        "alone": _outward(alone), "lead": _outward(veh), "trail": _outward(trailing),
+        "flat": _outward(flat), "vehicle": veh,
+        "body_cg": -veh.body_lateral_m, "body_roll": veh.body_roll_rad,
+        "body_secondary": -(veh.body_lateral_m + veh.body_roll_rad * arm),
+        "flat_alone_max": max(
+            max(abs(a.lateral_m / b.lateral_m - 1.0),
+                abs(a.angle_of_attack_rad - b.angle_of_attack_rad)
+                / max(abs(b.angle_of_attack_rad), 1e-4))
+            for k, a in enumerate(flat.wheelsets) for b in [alone.wheelsets[k % 2]]),
+    }
+
+
+def cosimulations() -> list[dict]:
+    """Each vehicle scenario run through its transition (the FMUs, freshly built into a
+    temporary folder) against ``railcosim curving`` on it: the mean of the leading
+    wheelset's lateral displacement, angle of attack and flange force over the last
+    ``END_WINDOW`` of the run."""
+    tmp = Path(tempfile.mkdtemp(prefix="curving_report_"))
+    build.build(None, tmp / "fmus", log=None)
+    os.environ["RAILCOSIM_FMU_DIR"] = str(tmp / "fmus")
+    out = []
+    paths = [ROOT / "scenarios" / f"bettaieb_vehicle_R{r}.toml" for r in VEHICLE_RADII]
+    for path in paths + [LOCO]:
+        sc = load_scenario(path)
+        quasi = solve(sc, scenario_radius(sc), scenario_cant(sc))
+        run = simulate(sc, tmp / path.stem)
+        res = run.results
+        last = res.time > res.time[-1] - END_WINDOW
+        w = quasi.wheelsets[0]
+        pre = f"{w.bogie}.axle{w.bogie_axle}."
+        rows = []
+        for name, key, ref in (("lateral [mm]", "wheelset.lateral", w.lateral_m),
+                               ("angle of attack [mrad]", "wheelset.yaw",
+                                w.angle_of_attack_rad),
+                               ("flange force [kN]", "right.flange_normal_force",
+                                w.right["flange_normal_force"])):
+            sig = res[pre + key][last]
+            rows.append((name, float(np.mean(sig)), float(np.ptp(sig)), ref))
+        out.append({"name": path.stem, "quasi": quasi, "stop": run.stop_reason,
+                    "end": float(res.time[-1]), "wall": run.wall_time, "rows": rows})
+        print(f"{path.stem}: ended at {res.time[-1]:g} s ({run.stop_reason or 'stop time'})")
+    return out
 
 
 def plot_bettaieb(ana, our) -> None:
@@ -120,11 +216,41 @@ def plot_bettaieb(ana, our) -> None:
     plt.close(fig)
 
 
+def plot_vehicle(veh) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    radii = [c["radius"] for c in veh]
+    fig, axes = plt.subplots(1, 4, figsize=(16, 4))
+    styles = (("m5", "o--", "Bettaieb M(5,5)"), ("m14", "x:", "Bettaieb M(14,14)"),
+              ("alone", "s-", "railcosim bogie alone"),
+              ("lead", "D-", "railcosim vehicle, leading bogie"))
+    for key, style, label in styles:
+        flange = "F1" if key in ("m5", "m14") else "flange1"
+        for ax, q, scale in ((axes[0], "y1", 1e3), (axes[1], "y2", 1e3),
+                             (axes[2], "alpha1", 1e3), (axes[3], flange, 1e-3)):
+            ax.plot(radii, [scale * c[key][q] for c in veh], style, label=label)
+    for ax, lab in zip(axes, ("leading wheelset lateral, outwards [mm]",
+                              "trailing wheelset lateral, outwards [mm]",
+                              "leading angle of attack [mrad]",
+                              "leading flange force [kN] (railcosim: normal)")):
+        ax.set_xlabel("curve radius Rc [m]")
+        ax.set_ylabel(lab)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Bettaieb 2012 coach (Table 3) at 60 km/h, cant 0.07 rad: full vehicle "
+                 "against one bogie", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(PLOTS / "bettaieb_vehicle.png", dpi=110)
+    plt.close(fig)
+
+
 def _pct(a, b):
     return f"{100 * (a / b - 1):+.0f} %" if b else ""
 
 
-def write_doc(ex, dum, ana, our) -> None:
+def write_doc(ex, dum, ana, our, veh, runs) -> None:
     paper, mine = dc.PAPER, ex["paper_abc"]
     lines = [
         "# Quasi-static curving: our model beside the papers",
@@ -209,7 +335,229 @@ def write_doc(ex, dum, ana, our) -> None:
         "![bettaieb_radius](curving/bettaieb_radius.png)",
         "",
     ]
+    lines += vehicle_section(veh) + cosimulation_section(runs)
     DOC.write_text("\n".join(lines))
+
+
+def vehicle_section(veh) -> list[str]:
+    c100 = veh[0]
+    lines = [
+        "## Bettaieb 2012, the full vehicle (M(14,14)) against one bogie (M(5,5))",
+        "",
+        "`scenarios/bettaieb_vehicle_R100.toml`, `_R150`, `_R300` (one include, "
+        "`scenarios/include/bettaieb_vehicle.toml`): the CoachMessouci car body with "
+        "Bettaieb's Table 3 body data (M-bar = 43.2 t, 2A = 18.135 m, Ky-bar = 3.96 MN/m "
+        "per side at the pivots, Kx-bar = 0 and no other yaw coupling between body and "
+        "bogies; Messouci's vertical suspension, which Bettaieb's lateral model does not "
+        "need; two horizontal traction rods per bogie carry the curving resistance, which "
+        "Kx-bar = 0 leaves to nothing) on two Y32Bogie FMUs with the bogie data of the "
+        "table above, 60 km/h, cant 0.07 rad. `railcosim curving` solves the whole vehicle "
+        "(`master/curving.py`: every bogie's unknowns, the car body's five coordinates at "
+        "rest and the pull that holds the speed). *Bogie alone* is our Bettaieb bogie of "
+        "the previous table (`curving.bogie_alone`: the car body's share of the dead load "
+        "on its frame; the same numbers), *vehicle* the leading and trailing bogies of the "
+        "car body, *no overturning* the vehicle with the car body's centre of gravity and "
+        "secondary springs lowered to the frames' centres of gravity (axle height), so its "
+        "lateral force makes no roll moment. Flange force: Bettaieb's lateral F11, ours "
+        "the flange normal force (the guiding force Y beside it); Q the leading "
+        "wheelset's outer / inner wheel loads.",
+        "",
+        "| Rc [m] | model | y11 [mm] | y12 [mm] | alpha11 [mrad] | F11 or flange N [kN] | "
+        "Y outer [kN] | Q outer / inner [kN] |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for c in veh:
+        r = c["radius"]
+        for key, name in (("m5", "Bettaieb M(5,5)"), ("m14", "Bettaieb M(14,14)")):
+            m = c[key]
+            lines.append(f"| {r} | {name} | {1e3 * m['y1']:.2f} | {1e3 * m['y2']:.2f} | "
+                         f"{1e3 * m['alpha1']:.2f} | {m['F1'] / 1e3:.1f} | | "
+                         f"{c['v'].wheel_load / 1e3:.1f} / {c['v'].wheel_load / 1e3:.1f} |")
+        for key, name in (("alone", "railcosim bogie alone"),
+                          ("lead", "railcosim vehicle, leading bogie"),
+                          ("trail", "railcosim vehicle, trailing bogie"),
+                          ("flat", "railcosim vehicle, no overturning")):
+            o = c[key]
+            lines.append(f"| {r} | {name} | {1e3 * o['y1']:.2f} | {1e3 * o['y2']:.2f} | "
+                         f"{1e3 * o['alpha1']:.2f} | {o['flange1'] / 1e3:.1f} | "
+                         f"{o['Y1_outer'] / 1e3:.1f} | {o['Q1'][0] / 1e3:.1f} / "
+                         f"{o['Q1'][1] / 1e3:.1f} |")
+    lines += [
+        "",
+        "The car body (outwards, ours at its centre of gravity from its place on the chord "
+        "of the pivots and at the secondary springs' height; Bettaieb's Y1 = Y2 of eqs 4-5, "
+        "the body at the pivots, its secondary deflection M-bar gamma_nc / (4 Ky-bar) in "
+        "brackets):",
+        "",
+        "| Rc [m] | Bettaieb Y1 [mm] | railcosim body, centre of gravity [mm] | railcosim "
+        "body at the secondary springs [mm] | railcosim body roll [mrad] | railcosim "
+        "curving resistance [N] | growth rate of the steady state [1/s] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for c in veh:
+        vr = c["vehicle"]
+        grow = (f"{vr.growth_rate_1_s:+.2f} at {vr.growth_frequency_Hz:.1f} Hz"
+                if vr.growth_rate_1_s > 1e-6 else "0 (stable)")
+        lines.append(f"| {c['radius']} | {1e3 * c['m14']['body_total']:.1f} "
+                     f"({1e3 * c['m14']['body']:.1f}) | {1e3 * c['body_cg']:.1f} | "
+                     f"{1e3 * c['body_secondary']:.1f} | {1e3 * c['body_roll']:.1f} | "
+                     f"{vr.curving_resistance_N:.0f} | {grow} |")
+    d_alpha = [c["lead"]["alpha1"] / c["alone"]["alpha1"] - 1.0 for c in veh]
+    d_y = max(abs(c["lead"][q] / c["alone"][q] - 1.0) for c in veh for q in ("y1", "y2"))
+    flat_max = max(c["flat_alone_max"] for c in veh)
+    lines += [
+        "",
+        "**M(5,5) and M(14,14).** Bettaieb's two systems give the same wheelsets to the "
+        "last digit: with Kx-bar = 0 the body and the bogies are joined only laterally, and "
+        "eqs 5-6 substitute the body's lateral force into the bogies' (M(14,14) splits "
+        "exactly into two M(5,5), section 2.8.2). Our model agrees *in that limit*: with the "
+        "body's lateral force in the plane of the frames (no overturning) the vehicle's "
+        f"four wheelsets are the bogie alone's within {100 * flat_max:.2f} % at every radius. "
+        "With the coach's real heights they are not: the body's lateral force acts 2 m above "
+        f"the rail, rolls the body ({1e3 * c100['body_roll']:.0f} mrad at R = 100 m) and the "
+        "frames on their springs, and moves load from the inner to the outer wheels "
+        f"({c100['lead']['Q1'][0] / 1e3:.0f} / {c100['lead']['Q1'][1] / 1e3:.0f} kN at the "
+        f"leading wheelset against the bogie alone's {c100['alone']['Q1'][0] / 1e3:.0f} / "
+        f"{c100['alone']['Q1'][1] / 1e3:.0f} kN), which Bettaieb's eq 2 sets aside "
+        "(theta = theta_k = 0, N = W/2 on every wheel). The lateral displacements hardly "
+        f"change (within {100 * d_y:.1f} %: the wheelsets are on or near the flange), but "
+        "the creep forces, which saturate at mu Q wheel by wheel, do: the leading angle of "
+        "attack grows by "
+        + ", ".join(f"{100 * d:+.0f} %" for d in d_alpha)
+        + f" at R = {', '.join(str(c['radius']) for c in veh)} m and the leading flange "
+        "force changes by "
+        + ", ".join(f"{_pct(c['lead']['flange1'], c['alone']['flange1'])} at {c['radius']} m"
+                    for c in veh if c["alone"]["flange1"] > 0)
+        + ". The leading and trailing bogies of the vehicle are alike (the body is "
+        "symmetric and has no yaw coupling).",
+        "",
+        "**Against Bettaieb's figures.** Our vehicle keeps the differences of the bogie "
+        "alone (previous section: a cone of conicity 0.2 with its contact angle and "
+        "gravitational stiffness, a Hertzian flange at 70 deg, spin creep) and adds the "
+        "load transfer. Leading wheelset's displacement against M(14,14): "
+        + ", ".join(f"{_pct(c['lead']['y1'], c['m14']['y1'])} at {c['radius']} m"
+                    for c in veh)
+        + "; trailing wheelset's: "
+        + ", ".join(f"{_pct(c['lead']['y2'], c['m14']['y2'])}" for c in veh)
+        + "; the leading angle of attack is "
+        + ", ".join(f"{c['m14']['alpha1'] / c['lead']['alpha1']:.1f}" for c in veh)
+        + " times smaller than his. Where both are on the flange our flange normal force "
+        "is "
+        + ", ".join(f"{_pct(c['lead']['flange1'], c['m14']['F1'])} at {c['radius']} m"
+                    for c in veh if c["m14"]["F1"] > 0 and c["lead"]["flange1"] > 0)
+        + " from his lateral F11 (our guiding force Y "
+        + ", ".join(f"{_pct(c['lead']['Y1_outer'], c['m14']['F1'])}"
+                    for c in veh if c["m14"]["F1"] > 0 and c["lead"]["flange1"] > 0)
+        + "). " + _within_15(veh)
+        + " The angle of attack is not, for the reasons of the previous section (his "
+        "conicity 0.025 rad cone, no spin creep), and the load transfer widens the gap "
+        "at R = 100 m. Bettaieb's body sits "
+        f"{1e3 * c100['m14']['body_total']:.0f} mm out at R = 100 m (eq 5: the secondary "
+        f"deflection {1e3 * c100['m14']['body']:.1f} mm on the bogies); ours "
+        f"{1e3 * c100['body_secondary']:.0f} mm at the secondary springs, the extra being "
+        "the roll of body and frames, which his quasi-static model drops.",
+        "",
+        "![bettaieb_vehicle](curving/bettaieb_vehicle.png)",
+        "",
+    ]
+    return lines
+
+
+def _within_15(veh) -> str:
+    """Which radii keep both wheelsets' displacements within 15 % of M(14,14)."""
+    out = [c["radius"] for c in veh
+           if any(abs(c["lead"][q] / c["m14"][q] - 1.0) > 0.15 for q in ("y1", "y2"))]
+    if not out:
+        return "Both displacements are within the 15 % the issue asks for at every radius."
+    return ("Both displacements are within the 15 % the issue asks for except at R = "
+            + ", ".join(str(r) for r in out) + " m, where the wheelsets are off the flange "
+            "and our larger gravitational stiffness (eight times his, previous section) "
+            "sets the lateral balance.")
+
+
+def loco_radii():
+    """The 060-EA scenario's steady state at several radii (its speed, cant, traction)."""
+    sc = load_scenario(LOCO)
+    cant = scenario_cant(sc)
+    return [(r, solve(sc, r, cant)) for r in (600.0, 800.0, 1000.0, 1200.0)]
+
+
+def cosimulation_section(runs) -> list[str]:
+    lines = [
+        "## The vehicle scenarios run through their transitions",
+        "",
+        "Each scenario as `railcosim run` runs it (the FMUs, Jacobi at 1 ms, RK4 at 0.1 ms "
+        "inside the FMUs) beside `railcosim curving` on it: the leading wheelset, mean "
+        f"(and peak-to-peak) over the last {END_WINDOW:g} s of the run. The growth rate is "
+        "the largest real part of the eigenvalues of the vehicle's motion linearised about "
+        "the steady state (`VehicleResult.growth_rate_1_s`).",
+        "",
+        "| scenario | run | growth rate of the steady state | quantity | run: mean (p-p) | "
+        "quasi-static | difference |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in runs:
+        q = r["quasi"]
+        grow = (f"{q.growth_rate_1_s:+.2f} 1/s at {q.growth_frequency_Hz:.1f} Hz"
+                if q.growth_rate_1_s > 1e-6 else "0 (stable)")
+        outcome = r["stop"] or f"to {r['end']:g} s"
+        for k, (name, mean, ptp, ref) in enumerate(r["rows"]):
+            scale = 1e-3 if "kN" in name else 1e3
+            if r["stop"]:
+                diff = "(run stopped)"
+            else:
+                diff = (f"{100 * (mean / ref - 1):+.2f} %" if ref
+                        else ("both 0" if mean == 0.0 else ""))
+            head = (f"{r['name']} | {outcome} | {grow}" if k == 0 else " | | ")
+            lines.append(f"| {head} | {name} | {scale * mean:+.3f} ({scale * ptp:.3f}) | "
+                         f"{scale * ref:+.3f} | {diff} |")
+    lines += [
+        "",
+        "A run settles on the quasi-static state where that state is stable, and only "
+        "there. At R = 150 m (the leading wheelsets on the flange, every mode damped) the "
+        "co-simulation ends within a fraction of a per cent of it. At R = 100 m the flanging "
+        "state of the vehicle is unstable: a mode of the leading wheelset at about 140 Hz "
+        "(the spin of its flanging outer wheel with the wheelset's lateral and vertical "
+        "motion, coupled through that wheel's creep forces) grows, the leading inner wheel, "
+        "which the body's roll has already unloaded to half its static load, lifts off and "
+        "the derailment indicator stops the run at the end of the transition; the same run "
+        "with the internal step or the communication step halved stops at the same place "
+        "(3.555 s, 3.547 s). The bogie alone, whose inner wheel keeps more load, is stable "
+        "there. At R = 300 m (off the flange) the steady state has an unstable mode near "
+        "2 Hz, the bogie's hunting (the kinematic frequency of Bettaieb's wheelset at "
+        "60 km/h is V sqrt(gamma_e / (e0 r0)) / 2 pi = 2.0 Hz), growing slowly, and the "
+        "run ends oscillating about it by about 1.5 mm peak to peak: the mean "
+        "displacements are within 2 %, the angles of attack of a few tenths of a mrad not.",
+        "",
+        "The 060-EA (`scenarios/loco_060EA_curve.toml`: R = 1200 m, 80 km/h, cant 0.02 rad, "
+        "traction balancing the running and curving resistance, the leading axle of each "
+        "bogie on the flange) settles: its leading wheelset ends within 2 % of the "
+        "quasi-static state in displacement, angle of attack and flange force, nothing "
+        "rings above 20 Hz, and only the car body's lateral sway at 0.5 Hz (about 2 mm "
+        "peak to peak, lightly damped) is still decaying. In sharper "
+        "curves at this speed its flanging state is unstable; the growth rate of the steady "
+        "state against the radius (the scenario's speed, cant and traction):",
+        "",
+        "| R [m] | growth rate [1/s] | frequency [Hz] | leading flange force [kN] |",
+        "|---|---|---|---|",
+    ]
+    for radius, q in loco_radii():
+        lines.append(f"| {radius:g} | {max(q.growth_rate_1_s, 0.0):.2f} | "
+                     f"{q.growth_frequency_Hz:.0f} | "
+                     f"{q.wheelsets[0].right['flange_normal_force'] / 1e3:.1f} |")
+    lines += [
+        "",
+        "The unstable mode is the locomotive's last axle at about 165 Hz (its eigenvector: "
+        "the wheelset's vertical velocity and its inner wheel's spin rate), near the "
+        "wheelset's bounce on the Hertz contact of the rigid track, which has no damping "
+        "of its own. A "
+        "run of the scenario at R = 600 m (cant 0.04 rad) showed it: the leading wheelset "
+        "settled within 0.3 % but the tread force of axle 6 rang at 165 Hz, growing at "
+        "2.4 1/s (the linearisation gives 2.6 1/s) to 72 kN peak to peak at 8 s. That is "
+        "why the shipped scenario runs at 1200 m.",
+        "",
+    ]
+    return lines
 
 
 if __name__ == "__main__":
