@@ -93,7 +93,6 @@ class BogieModel(Model):
         self.n_mean = 2 * nw                 # running-mean Y/Q of every wheel (states)
         length = p["derailment.y_over_q_length"]
         self._mean_per_length = 1.0 / length if length > 0.0 else 0.0   # [1/m]
-        self._mean_rate = self.speed * self._mean_per_length             # [1/s]
         self._friction_law = p["contact.friction_law"]
         self.contact = WheelRailContact(p, nw)
         self.io = BogieInterface(nw)
@@ -140,7 +139,7 @@ class BogieModel(Model):
         for i in range(self.n_wheelsets):
             self.equilibrium[N_FRAME + N_WS * i + 2] = self._static_z
         # the running means start at the static Y/Q of the centred bogie
-        _, wheel, _ = self._evaluate(0.0, self.equilibrium, self.default_inputs(), True)
+        _, wheel, _, _ = self._evaluate(0.0, self.equilibrium, self.default_inputs(), True)
         self.equilibrium[2 * self.n_q:] = wheel.y_over_q
 
     def _static_wheelset_z(self) -> float:
@@ -278,11 +277,10 @@ class BogieModel(Model):
             return float(speed), float(accel), float(position) + self.p["start_position"]
         return self.speed, 0.0, self.p["start_position"] + self.speed * t
 
-    def friction(self, speed: float) -> float | None:
-        """Friction coefficient of the creep law at ``speed`` [m/s] (None: the constant
-        contact.friction)."""
+    def friction(self, speed: float) -> float:
+        """Friction coefficient [1] of the creep law at ``speed`` [m/s]."""
         if self._friction_law == "constant":
-            return None
+            return self.contact.mu
         return adhesion_coefficient(speed, self._friction_law, self.p["contact.adhesion_factor"])
 
     def initial_state(self) -> np.ndarray:
@@ -305,10 +303,11 @@ class BogieModel(Model):
 
     # -- equations -----------------------------------------------------------------------
     def _evaluate(self, t: float, x: np.ndarray, u: np.ndarray, diagnostics: bool):
-        """Accelerations, the ContactResult with ``diagnostics`` (else None) and the
-        (5, n_wheels) wheel forces."""
+        """Accelerations, the ContactResult with ``diagnostics`` (else None), the
+        (5, n_wheels) wheel forces and the motion: speed [m/s], position [m], friction
+        coefficient [1]."""
         io = self.io
-        speed, accel, _ = self.motion(t, u)
+        speed, accel, position = self.motion(t, u)
         mu = self.friction(speed)
         wheels, rails = x[self._iwheels], io.rails(u)
         kappa, cant = io.curvature(u), io.cant(u)
@@ -347,29 +346,25 @@ class BogieModel(Model):
             v = x[self.n_q:nqv]
             acc[self._ws_roll] += gyro * v[self._ws_yaw] / self._mass[self._ws_roll]
             acc[self._ws_yaw] -= gyro * v[self._ws_roll] / self._mass[self._ws_yaw]
-        return acc, wheel, forces
+        return acc, wheel, forces, (speed, position, mu)
 
     def derivatives(self, t, x, u):
-        acc, _, forces = self._evaluate(t, x, u, diagnostics=False)
+        acc, _, forces, (speed, _, _) = self._evaluate(t, x, u, diagnostics=False)
         nqv = 2 * self.n_q
         # running means of Y/Q: first-order lag, tau = L / V (frozen when L = 0)
-        rate = (abs(self.motion(t, u)[0]) * self._mean_per_length if self.carbody
-                else self._mean_rate)
+        rate = abs(speed) * self._mean_per_length
         mean_rate = (rate * (self.contact.y_over_q(forces) - x[nqv:])
                      if rate else np.zeros(self.n_mean))
         return np.concatenate((x[self.n_q:nqv], acc, mean_rate))
 
     def outputs(self, t, x, u):
-        acc, wheel, _ = self._evaluate(t, x, u, diagnostics=True)
+        acc, wheel, _, motion = self._evaluate(t, x, u, diagnostics=True)
         mean = x[2 * self.n_q:] if self._mean_per_length > 0.0 else wheel.y_over_q
         wheel.y_over_q_mean = mean
         wheel.nadal_ratio_mean = mean / self.contact.nadal
         wheel.derailed = wheel.unloaded or bool((wheel.nadal_ratio_mean > 1.0).any())
-        speed, _, position = self.motion(t, u)
-        mu = self.friction(speed)
-        mu = self.contact.mu if mu is None else mu
-        return self.io.assemble_outputs(self, (speed, position, mu), x, acc, wheel,
-                                        self._traction(x, wheel, mu))
+        return self.io.assemble_outputs(self, motion, x, acc, wheel,
+                                        self._traction(x, wheel, motion[2]))
 
     def _traction(self, x: np.ndarray, wheel, mu: float) -> np.ndarray:
         """Rows of ``AXLE_TRACTION_OUTPUTS`` per wheelset: tractive force [N], slip velocity
