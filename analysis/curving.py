@@ -253,6 +253,12 @@ class _Slots:
     @classmethod
     def of(cls, asm: Assembly, name: str) -> "_Slots":
         m = asm.model(name)
+        joined = getattr(m, "joined_axles", (m.solid_axles,))
+        if any(joined) and not all(joined):
+            raise ScenarioError(f"curving: bogie '{name}' has joined and independent wheels "
+                                f"(joined per axle: {joined}, from axle{{i}}."
+                                "torsional_damping_factor): the steady state assumes one "
+                                "kind per bogie")
         spin = m.states_of_kind("spin")
         return cls(name, asm.index(name), m, asm.states(name, spin),
                    asm.states(name, m.rates_of(spin)), m.solid_axles)

@@ -303,11 +303,20 @@ class BogieModel(Model):
         return self.p["frame.mass"]
 
     @property
+    def joined_axles(self) -> tuple[bool, ...]:
+        """Per wheelset: True when its two wheels are joined (``axle.torsional_stiffness`` > 0,
+        or ``axle.torsional_damping`` x ``axle{i}.torsional_damping_factor`` > 0): their spin
+        rates are equal in a steady state, their twist constant; False for independently
+        rotating wheels."""
+        p = self.p
+        return tuple(p["axle.torsional_stiffness"] > 0.0
+                     or p["axle.torsional_damping"] * p[f"axle{i}.torsional_damping_factor"] > 0.0
+                     for i in range(1, self.n_wheelsets + 1))
+
+    @property
     def solid_axles(self) -> bool:
-        """True when the two wheels of an axle are joined (``axle.torsional_stiffness`` or
-        ``axle.torsional_damping`` > 0): their spin rates are equal in a steady state, their
-        twist constant; False for independently rotating wheels."""
-        return self.p["axle.torsional_stiffness"] > 0.0 or self.p["axle.torsional_damping"] > 0.0
+        """True when the two wheels of every axle are joined (``joined_axles``)."""
+        return all(self.joined_axles)
 
     @property
     def speed_from_carbody(self) -> bool:
@@ -403,7 +412,8 @@ class BogieModel(Model):
         gyro = 0.0 if self.carbody else self._gyro
         for i in range(nw):
             a, b = n_susp + 2 * i, n_susp + 2 * i + 1
-            for mat, val in ((k_mat, kt), (c_mat, ct)):
+            ct_i = ct * p[f"axle{i + 1}.torsional_damping_factor"]
+            for mat, val in ((k_mat, kt), (c_mat, ct_i)):
                 mat[a, a] += val
                 mat[b, b] += val
                 mat[a, b] -= val

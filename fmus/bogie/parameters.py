@@ -247,6 +247,10 @@ def bogie_parameters(n_wheelsets: int, positions: tuple[float, ...]) -> tuple[Pa
         p.append(Parameter(f"axle{i}.primary_stiffness_z_factor", 1.0, "1",
                            f"Factor on primary.stiffness_z for wheelset {i} (Dumitru et al.: "
                            "c_a2 = 134e4 against c_a1 = c_a3 = 228e4 N/m)", low=0.0, high=100.0))
+        p.append(Parameter(f"axle{i}.torsional_damping_factor", 1.0, "1",
+                           f"Factor on axle.torsional_damping for wheelset {i} (Messouci, "
+                           "Fig. 3: C_phi1 on the leading wheelset, C_phi2 = 0 on the "
+                           "trailing one)", low=0.0, high=1e6))
         p.append(Parameter(f"axle{i}.motor_side", 0, "1",
                            f"Traction motor of wheelset {i}: +1 nose-suspended with its nose "
                            "ahead of the axle, -1 behind it (the nose pushes the frame with "

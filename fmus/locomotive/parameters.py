@@ -185,7 +185,8 @@ _M = "Messouci, parameter table"
 _SPECS: tuple[tuple, ...] = (
     ("start_position", "m", "Track position of the car body centre at t = 0", -1e6, 1e6),
     ("initial.speed", "m/s", "Running speed V at t = 0 (060-EA: 0, a start from rest as in "
-     f"{_D}; coach: 66.22 m/s, the Y32Bogie's default speed)", 0.0, 150.0),
+     f"{_D}; coach: 66.22 m/s, the Y32Bogie's default speed; up to 300 m/s for the linear "
+     f"stability maps of {_M})", 0.0, 300.0),
     # car body
     ("body.mass", "kg", f"Car body mass without the bogies (060-EA: m_L - 2 m_b = 126 t - "
      f"2 x 24.5 t = 77 t, {_D}; coach: 43.2 t, {_M})", 100.0, 1e6),
