@@ -4,6 +4,8 @@
     railcosim run [SCENARIO] [--out DIR] [--stop-time S] [--step S] [--algorithm A]
                   [--coupling-order K] [--no-plots]
     railcosim stability [SCENARIO] [--speeds 40:90:2.5] [--component C] [--vary P=v,v]
+    railcosim stability [SCENARIO] --map P=a:b:n [--map-scale log|linear] [--speeds ...]
+                        [--workers N] [--scheduler ADDRESS]
     railcosim hopf [SCENARIO] [--speeds 56:80:2] [--stop-time S] [--workers N]
                    [--scheduler ADDRESS]
     railcosim curving [SCENARIO] --radius R [--cant PHI] [--speed V] [--sweep R1,R2,...]
@@ -131,6 +133,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--vary", action="append", default=[], metavar="PARAMETER=v1,v2",
                    help="also find the critical speed with this parameter of the component "
                         "set to each value (repeatable)")
+    p.add_argument("--map", default=None, metavar="PARAMETER=a:b:n",
+                   help="stability map: n values of PARAMETER from a to b against the speeds, "
+                        "every stability boundary (PARAMETER on every component that has "
+                        "it, or COMPONENT.PARAMETER); writes stability_map.csv/.json/.png")
+    p.add_argument("--map-scale", choices=["log", "linear"], default=None,
+                   help="spacing of the --map values (default: log when a > 0 and b/a >= "
+                        "100, else linear)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="--map: local Dask worker processes (default: one per core; 0: in "
+                        "this process, no Dask)")
+    p.add_argument("--scheduler", default=None,
+                   help="--map: address of an existing Dask scheduler (tcp://host:8786)")
     p.add_argument("--out", type=Path, default=None, help="output folder")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plot")
 
@@ -363,6 +377,8 @@ def _stability(args) -> int:
 
     scenario = Scenario.from_file(args.scenario or DEFAULT_SCENARIO)
     speeds = stability.parse_range(args.speeds)
+    if args.map is not None:
+        return _stability_map(args, scenario, speeds)
     variations = dict(stability.parse_variation(v) for v in args.vary)
     result = stability.analyse(scenario, speeds, args.component, args.parameter, args.modes,
                                variations, max_frequency=args.max_frequency)
@@ -387,6 +403,42 @@ def _stability(args) -> int:
     for path in files:
         print(f"wrote {path}")
     return 0
+
+
+def _stability_map(args, scenario, speeds) -> int:
+    """``railcosim stability --map``: the stability map (``railcosim.analysis.stability_map``)."""
+    from railcosim.analysis import stability_map as sm
+
+    if args.vary:
+        raise ScenarioError("--map and --vary: vary one thing at a time")
+    if args.workers is not None and args.workers < 0:
+        raise ScenarioError(f"--workers {args.workers}: 0 (in this process) or more")
+    name, values, scale = sm.parse_map(args.map, args.map_scale)
+    result = sm.stability_map(scenario, name, values, speeds, args.component, args.parameter,
+                              scale=scale, workers=args.workers, scheduler=args.scheduler,
+                              progress=sys.stderr.isatty())
+    out_dir = Path(args.out or Path("results") / scenario.name / "stability_map")
+    files = sm.write(result, out_dir, plots=not args.no_plots)
+    targets = ", ".join(f"{c}.{p}" for c, p in result.targets)
+    print(f"{scenario.name}: {len(values)} values of {name} ({targets}; {scale}) against "
+          f"{len(speeds)} speeds from {speeds[0]:g} to {speeds[-1]:g} m/s, "
+          f"{result.wall_s:.1f} s wall")
+    head = f"{name} [{result.unit}]"
+    print(f"{head:>24} {'first [m/s]':>12} {'second [m/s]':>12}  crossings")
+    for v in values:
+        c = result.column(v)
+        if c is None:
+            continue
+        kinds = ", ".join(f"{x['speed_m_s']:.3f} m/s {x['becomes']} ({x['kind']}"
+                          + (f" {x['frequency_Hz']:.2f} Hz)" if x["kind"] == "oscillatory"
+                             else ")") for x in c["crossings"]) or "none"
+        print(f"{v:24.6g} {c['first_critical_speed_m_s']:12.3f} "
+              f"{c['second_critical_speed_m_s']:12.3f}  {kinds}")
+    for f in result.failures:
+        print(f"{f['value']:24.6g} failed: {' '.join(f['error'].split())}")
+    for path in files:
+        print(f"wrote {path}")
+    return 1 if result.failures else 0
 
 
 def _hopf(args) -> int:
