@@ -54,6 +54,19 @@ def oscillation(time: np.ndarray, y: np.ndarray, window: float) -> dict:
             "growth": amp / amp_prev if amp_prev > 0 else float("inf")}
 
 
+def envelope_rate(time: np.ndarray, y: np.ndarray, start: float = 0.0,
+                  stop: float = np.inf) -> tuple[float, int]:
+    """Exponential growth rate [1/s] of the peaks of |y| between ``start`` and ``stop`` [s]
+    (least squares on ln|y| at the local maxima of |y|), comparable with the real part of
+    the eigenvalue of the mode that dominates the motion; and the number of peaks used."""
+    m = (time >= start) & (time <= stop)
+    t, a = time[m], np.abs(y[m])
+    k = np.nonzero((a[1:-1] > a[:-2]) & (a[1:-1] >= a[2:]) & (a[1:-1] > 0.0))[0] + 1
+    if k.size < 3:
+        return float("nan"), int(k.size)
+    return float(np.polyfit(t[k], np.log(a[k]), 1)[0]), int(k.size)
+
+
 def contact_episodes(time: np.ndarray, flag: np.ndarray) -> list[float]:
     """Durations [s] of the intervals where ``flag`` > 0.5 (complete ones only)."""
     on = flag > 0.5
