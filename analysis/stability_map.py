@@ -12,22 +12,38 @@ Fig. 4 text).
 The structural zeros of an assembled model, and the neutral rule
 ---------------------------------------------------------------------
 An assembled vehicle has states that nothing depends on (its position along the track,
-the wheels' spin angles, the train's travel) and free rigid-body motions (a car body free
-along the track).  Their eigenvalues are zero whatever the speed; they are not modes and
-must not decide stability.  Two rules, applied in this order to each Jacobian J:
+the wheels' spin angles, the train's travel), combinations of states that nothing depends
+on (a common spin of all wheels whose angles enter only through their differences) and
+free rigid-body motions (a car body free along the track, a common spin: a position and
+its rate, a double zero eigenvalue with one eigenvector).  Their eigenvalues are zero
+whatever the speed; they are not modes and must not decide stability, but the
+finite-difference Jacobian's rounding (relative ~1e-15 to 1e-11) moves a defective double
+zero to +-sqrt(rounding), ~1e-5 1/s on the Y32 bogie: a spurious "unstable" real
+eigenvalue.  Three rules, applied in this order to each Jacobian J:
 
-1. **Structural zeros removed.**  A state whose column of J is numerically zero
+1. **Zero columns removed.**  A state whose column of J is numerically zero
    (max_i |J_ik| <= ``ZERO_COLUMN_REL`` x max_ij |J_ij|) influences no derivative: ordering
    it last makes J block-triangular, [[A, 0], [r, 0]], whose spectrum is that of A and one
    exact zero.  Its row and column are removed, and the test is repeated on the reduced
    matrix until no column is zero (the velocity of a free position has a column that is
    zero once the position is gone).  The remaining spectrum is exact, not an
    approximation; the removed states are reported by name.
-2. **Neutral eigenvalues.**  Of the remaining eigenvalues, those with
+2. **Null directions deflated.**  The same for a combination of states: the remaining
+   matrix is first balanced (T^-1 A T, T diagonal, LAPACK's gebal through
+   ``scipy.linalg.matrix_balance``: the same eigenvalues, rows and columns of comparable
+   norms, so that a slow mode's singular value is not dwarfed by the stiff contact's
+   10^6 1/s), then its right null space N (singular values <= ``ZERO_COLUMN_REL`` x its
+   2-norm) is removed by the orthogonal compression P^T A P onto its complement P (in
+   the basis [N P], A is [[0, *], [0, P^T A P]]: block-triangular again, the spectrum
+   exact), repeated until none is left, so that a whole Jordan chain of a free motion
+   goes (its null vector first, then the vector that A maps onto it).  Reported as a
+   number of directions.  Measured on the balanced matrices: structural null directions
+   at 1e-17 to 1e-20 of the norm, the slowest real modes of the Messouci coach near their
+   crossing at 2e-8 (at |lambda| = 5e-3 1/s): the limit 1e-12 lies between.
+3. **Neutral eigenvalues.**  Of the remaining eigenvalues, those with
    |Re lambda| <= tau = ``NEUTRAL_REL`` x max |lambda| (tau relative to the spectrum's
    scale, which the finite-difference Jacobian's rounding follows) are *neutral*: a zero
-   eigenvalue whose column is not zero (a common spin of all wheels, a neutral direction
-   spread over several states) computed as +-1e-13.  A neutral eigenvalue is neither
+   the first two rules do not see, computed as +-1e-13.  A neutral eigenvalue is neither
    stable nor unstable: it does not make the system unstable.
 
 A speed is **unstable** when at least one eigenvalue has Re lambda > tau, else stable.
@@ -85,7 +101,9 @@ from railcosim.master.scenario import Scenario
 
 from .monolithic import Assembly, model_class
 
-ZERO_COLUMN_REL = 1e-12  #: [1] a Jacobian column below this x max |J_ij| is a structural zero
+#: [1] a Jacobian column below this x max |J_ij| is a structural zero (rule 1), a singular
+#: value below this x the 2-norm a null direction (rule 2)
+ZERO_COLUMN_REL = 1e-12
 NEUTRAL_REL = 1e-9  #: [1] |Re lambda| below this x max |lambda| is neutral
 SPEED_XTOL = 1e-4  #: [m/s] absolute tolerance of a refined crossing
 SPEED_RTOL = 1e-6  #: [1] relative tolerance of a refined crossing
@@ -100,7 +118,8 @@ class Spectrum:
     eigenvalues: np.ndarray  #: [1/s] of the reduced Jacobian
     kept: np.ndarray  #: indices of the states kept
     removed: np.ndarray  #: indices of the structural zeros removed (rule 1)
-    tolerance: float  #: [1/s] tau: |Re lambda| <= tau is neutral (rule 2)
+    tolerance: float  #: [1/s] tau: |Re lambda| <= tau is neutral (rule 3)
+    null_directions: int = 0  #: null directions deflated besides the zero columns (rule 2)
 
     @property
     def neutral(self) -> np.ndarray:
@@ -162,15 +181,40 @@ def structural_zeros(jac: np.ndarray, zero_rel: float = ZERO_COLUMN_REL
     return kept, removed
 
 
+def null_deflation(a: np.ndarray, limit: float) -> tuple[np.ndarray, int]:
+    """(B, k): ``a`` compressed onto the orthogonal complement of its numerical null space
+    (singular values <= ``limit``), repeatedly until B has none, and the number k of
+    directions removed (module docstring, rule 2).  With N an orthonormal basis of the null
+    space and P of its complement, [N P]^T a [N P] = [[0, *], [0, P^T a P]]: the spectrum
+    of ``a`` is k zeros and that of B."""
+    k = 0
+    while a.size:
+        _, sv, vt = np.linalg.svd(a)
+        null = sv <= limit
+        if not null.any():
+            break
+        keep = vt[~null].T
+        a = keep.T @ a @ keep
+        k += int(null.sum())
+    return a, k
+
+
 def spectrum(jac: np.ndarray, zero_rel: float = ZERO_COLUMN_REL,
              neutral_rel: float = NEUTRAL_REL) -> Spectrum:
     """The eigenvalues of ``jac`` without its structural zeros, and the neutral tolerance
-    tau (module docstring, rules 1 and 2)."""
+    tau (module docstring, rules 1 to 3)."""
+    jac = np.asarray(jac, dtype=float)
     kept, removed = structural_zeros(jac, zero_rel)
-    lam = np.linalg.eigvals(np.asarray(jac, dtype=float)[np.ix_(kept, kept)]) if kept.size \
-        else np.zeros(0, dtype=complex)
+    reduced = jac[np.ix_(kept, kept)]
+    if reduced.size:
+        from scipy.linalg import matrix_balance
+
+        reduced, _ = matrix_balance(reduced, permute=False)   # T^-1 A T, T diagonal
+    limit = zero_rel * (float(np.linalg.norm(reduced, 2)) if reduced.size else 0.0)
+    reduced, k = null_deflation(reduced, limit)
+    lam = np.linalg.eigvals(reduced) if reduced.size else np.zeros(0, dtype=complex)
     tau = neutral_rel * float(np.max(np.abs(lam))) if lam.size else 0.0
-    return Spectrum(lam, kept, removed, tau)
+    return Spectrum(lam, kept, removed, tau, k)
 
 
 # ---------------------------------------------------------------------- the parameters
@@ -320,6 +364,7 @@ def map_column(scenario: Scenario, targets: list[tuple[str, str]], value: float,
             "neutral_tolerance_1_s": [s.tolerance for s in column],
             "n_neutral": [int(np.sum(s.neutral)) for s in column],
             "n_removed": [int(s.removed.size) for s in column],
+            "n_null_directions": [s.null_directions for s in column],
             "removed_states": [names[i] for i in sorted(set().union(*(s.removed.tolist()
                                                                    for s in column)))],
             "evaluations": evaluations, "wall_s": time.perf_counter() - t0}

@@ -78,35 +78,50 @@ def test_a_failed_value_is_reported_and_the_others_come_back(tmp_path):
 
 def test_structural_zeros_are_removed_and_near_zeros_are_neutral():
     # states: 0 position s (nothing depends on it), 1 its speed u (only ds/dt = u depends
-    # on it: zero column once s is gone), 2-3 a damped oscillator, 4 a spin-like neutral
-    # direction that is not a zero column: d/dt [x4, x5] = [[-1, 1], [1, -1]] has
-    # eigenvalues 0 (the common mode) and -2
-    jac = np.zeros((6, 6))
+    # on it: a zero column once s is gone), 2-3 a damped oscillator (lambda = -1 +- 19.97j),
+    # 4-7 two spin angles and their rates joined by a torsional spring and damper: their
+    # common spin is a free motion (a double zero with one eigenvector, a Jordan chain), no
+    # column of it is zero; 8-9 an undamped oscillator (lambda = +-10j, neutral)
+    jac = np.zeros((10, 10))
     jac[0, 1] = 1.0                        # ds/dt = u
     jac[1, 2] = 0.3                        # du/dt depends on the oscillator, not on s, u
     jac[2, 3] = 1.0
-    jac[3, 2], jac[3, 3] = -400.0, -2.0    # lambda = -1 +- 19.97j
-    jac[4:, 4:] = [[-1.0, 1.0], [1.0, -1.0]]
+    jac[3, 2], jac[3, 3] = -400.0, -2.0
+    jac[4, 6] = jac[5, 7] = 1.0            # phi_i' = omega_i
+    k, c = 50.0, 3.0                       # omega_1' = -k (phi_1 - phi_2) - c (...)'
+    jac[6, 4:8] = [-k, k, -c, c]
+    jac[7, 4:8] = [k, -k, c, -c]
+    jac[8, 9], jac[9, 8] = 1.0, -100.0
+    # rule 1: the zero columns, iteratively
     kept, removed = sm.structural_zeros(jac)
-    assert list(removed) == [0, 1] and list(kept) == [2, 3, 4, 5]
+    assert list(removed) == [0, 1] and list(kept) == list(range(2, 10))
     s = sm.spectrum(jac)
-    lam = np.sort_complex(s.eigenvalues)
-    assert lam.real == pytest.approx([-2.0, -1.0, -1.0, 0.0], abs=1e-12)
+    # rule 2: the common spin's null vector and its chain vector
+    assert s.null_directions == 2
+    differential = np.roots([1.0, 2 * c, 2 * k])          # the spins' differential mode
+    expected = np.sort_complex(np.concatenate([[-1 + 19.975j, -1 - 19.975j], differential,
+                                               [10j, -10j]]))
+    assert np.sort_complex(s.eigenvalues) == pytest.approx(expected, abs=1e-3)
+    # rule 3: the undamped pair is neutral, the system stable
     assert s.tolerance == pytest.approx(sm.NEUTRAL_REL * abs(-1 + 19.975j), rel=1e-3)
-    assert int(s.neutral.sum()) == 1 and s.stable and s.abscissa == 0.0
+    assert int(s.neutral.sum()) == 2 and s.stable and s.abscissa == 0.0
     assert s.sign_function < 0.0
     assert s.frequency == pytest.approx(np.sqrt(399.0) / (2 * np.pi))
-    # a zero eigenvalue computed as +1e-13 (rounding) is still neutral, not unstable ...
+    # the finite-difference Jacobian's rounding: 1e-13 damping of the pair is still neutral,
+    # and a 1e-11 perturbation of the spin chain (eigenvalues +-3e-6 without rule 2) too
     noisy = jac.copy()
-    noisy[4, 4] += 1e-13
+    noisy[9, 9] = 1e-13
+    noisy[6, 4] += 1e-11
+    assert np.max(np.linalg.eigvals(noisy).real) > 1e-6 > sm.spectrum(noisy).tolerance
     assert sm.spectrum(noisy).stable
     # ... but a real part above tau is unstable, and counts
     unstable = jac.copy()
-    unstable[4, 4] += 1e-3
+    unstable[9, 9] = 2e-3
     u = sm.spectrum(unstable)
-    assert not u.stable and u.n_unstable == 1 and u.sign_function > 0.0
-    # without rule 1 the position and its speed would be a double zero eigenvalue
-    assert np.sum(np.abs(np.linalg.eigvals(jac)) < 1e-12) == 3
+    assert not u.stable and u.n_unstable == 2 and u.sign_function > 0.0
+    assert u.abscissa == pytest.approx(1e-3)
+    # without the rules: four zero eigenvalues (s, u and the spin chain)
+    assert np.sum(np.abs(np.linalg.eigvals(jac)) < 1e-6) == 4
 
 
 def test_first_and_second_critical_speeds_as_messouci_defines_them():
