@@ -4,11 +4,15 @@ modes it tabulates by it).
 An eigenvector v of the assembled Jacobian (states of every component one after the other,
 ``railcosim.analysis.monolithic.Assembly``) is split over the bodies of the vehicle: the car
 body (``body.*`` states of a car body model), each bogie's frame (``frame.*``), each wheelset
-(``axle{i}.wheelset.*``), each wheelset's two wheel spins (``axle{i}.left.spin``,
-``axle{i}.right.spin``) and the track.  Only the position-like states count (kinds
-``position``, ``spin`` and ``travel``: a mode's velocities are lambda times its positions).
+(``axle{i}.wheelset.*`` with its two wheels' spins ``axle{i}.left.spin``,
+``axle{i}.right.spin``: Messouci's wheelset coordinates, eq 10) and the track.  Only the
+position-like states count (kinds ``position``, ``spin`` and ``travel``: a mode's velocities
+are lambda times its positions).
 Angles [rad] are weighted by ``ANGLE_LENGTH`` [m], so that a yaw of 1 mrad counts as a
-displacement of 1 mm at that lever; the share of a body is its sum of |v_i|^2 over the total.
+displacement of 1 mm at that lever, and a wheel's spin angle by its rolling radius
+(``contact.rolling_radius`` of its model): the distance its tread turns, so that a wheelset
+that moves along the track and rolls with it counts its displacement once, not 1/r0 times;
+the share of a body is its sum of |v_i|^2 over the total.
 The mode belongs to the body with the largest share; its dominant coordinate is the state
 with the largest weighted amplitude.
 """
@@ -39,8 +43,8 @@ class ModeShape:
 
 def body_of(component: str, state: str) -> str:
     """The body a state belongs to: ``"car body"`` for a car body's ``body.*``, ``"<component>
-    frame"``, ``"<component> axle<i> wheelset"``, ``"<component> axle<i> wheels' spin"``,
-    else ``"<component>"`` (a track, a lone wheelset)."""
+    frame"``, ``"<component> axle<i> wheelset"`` (its wheels' spins included), else
+    ``"<component>"`` (a track, a lone wheelset)."""
     if state.startswith("body."):
         return "car body"
     if state.startswith("train."):
@@ -49,8 +53,7 @@ def body_of(component: str, state: str) -> str:
         return f"{component} frame"
     m = _AXLE.match(state)
     if m:
-        what = "wheelset" if m.group(2) == "wheelset" else "wheels' spin"
-        return f"{component} {m.group(1)} {what}"
+        return f"{component} {m.group(1)} wheelset"
     return component
 
 
@@ -63,11 +66,14 @@ class ModeNamer:
             if not model.n_states:
                 continue
             own = model.states_of_kind(*POSITION_KINDS)
+            spin = set(model.states_of_kind("spin").tolist())
+            radius = float(getattr(model, "p", {}).get("contact.rolling_radius", ANGLE_LENGTH))
             specs = model.state_specs
             for i, j in zip(own, asm.states(name, own)):
                 spec = specs[int(i)]
                 index.append(int(j))
-                weight.append(ANGLE_LENGTH if spec.unit == "rad" else 1.0)
+                weight.append(radius if int(i) in spin else
+                              ANGLE_LENGTH if spec.unit == "rad" else 1.0)
                 bodies.append(body_of(name, spec.name))
                 labels.append(f"{name}.{spec.name}")
         self.index = np.array(index, dtype=int)

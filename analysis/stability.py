@@ -41,6 +41,8 @@ class Mode:
     real: float  #: [1/s]
     frequency: float  #: [Hz]
     damping_ratio: float  #: [1]
+    body: str = ""  #: the body the mode belongs to (``railcosim.analysis.modes``)
+    coordinate: str = ""  #: its dominant coordinate (component.state)
 
 
 @dataclass
@@ -60,13 +62,21 @@ class StabilityResult:
         return self.critical_speed / self.critical_frequency
 
 
-def oscillatory_modes(jac: np.ndarray, min_frequency: float = MIN_FREQUENCY) -> np.ndarray:
+def oscillatory_modes(jac: np.ndarray, min_frequency: float = MIN_FREQUENCY,
+                      vectors: bool = False):
     """Eigenvalues with Im > 2 pi min_frequency (one of each conjugate pair), the least
-    damped (smallest damping ratio) first."""
-    lam = np.linalg.eigvals(jac)
-    lam = lam[lam.imag > 2.0 * np.pi * min_frequency]
-    zeta = -lam.real / np.abs(lam)
-    return lam[np.argsort(zeta)]
+    damped (smallest damping ratio) first; with ``vectors``, (eigenvalues, eigenvectors as
+    columns in the same order)."""
+    if vectors:
+        lam, vec = np.linalg.eig(jac)
+    else:
+        lam, vec = np.linalg.eigvals(jac), None
+    keep = lam.imag > 2.0 * np.pi * min_frequency
+    lam = lam[keep]
+    order = np.argsort(-lam.real / np.abs(lam))
+    if vectors:
+        return lam[order], vec[:, keep][:, order]
+    return lam[order]
 
 
 class _Linearisation:
@@ -93,11 +103,23 @@ class _Linearisation:
                                 f"'{self.parameter}'")
         return float(specs[self.parameter].default)
 
-    def modes(self, value: float) -> np.ndarray:
+    def assembly(self, value: float) -> Assembly:
         over = {k: dict(v) for k, v in self.overrides.items()}
         over.setdefault(self.component, {})[self.parameter] = float(value)
-        asm = Assembly.from_scenario(self.scenario, over)
-        return oscillatory_modes(asm.jacobian())
+        return Assembly.from_scenario(self.scenario, over)
+
+    def modes(self, value: float) -> np.ndarray:
+        return oscillatory_modes(self.assembly(value).jacobian())
+
+    def named_modes(self, value: float) -> tuple[np.ndarray, list]:
+        """The oscillatory modes (as ``modes``) and the ``ModeShape`` of each: the body it
+        belongs to (``railcosim.analysis.modes``)."""
+        from .modes import ModeNamer
+
+        asm = self.assembly(value)
+        lam, vec = oscillatory_modes(asm.jacobian(), vectors=True)
+        namer = ModeNamer(asm)
+        return lam, [namer.describe(vec[:, k]) for k in range(lam.size)]
 
     def least_damped(self, value: float) -> complex:
         lam = self.modes(value)
@@ -147,12 +169,12 @@ def analyse(scenario: Scenario, speeds, component: str = "bogie", parameter: str
     lin = _Linearisation(scenario, component, parameter)
     modes, reals = [], []
     for j, v in enumerate(speeds):
-        lam = lin.modes(v)
+        lam, shapes = lin.named_modes(v)
         reals.append(float(lam[0].real) if lam.size else -math.inf)
-        listed = lam[lam.imag < 2.0 * math.pi * max_frequency]
-        for rank, mode in enumerate(listed[:n_modes], start=1):
+        listed = [(m, sh) for m, sh in zip(lam, shapes) if m.imag < 2.0 * math.pi * max_frequency]
+        for rank, (mode, shape) in enumerate(listed[:n_modes], start=1):
             modes.append(Mode(v, rank, float(mode.real), float(mode.imag / (2 * math.pi)),
-                              float(-mode.real / abs(mode))))
+                              float(-mode.real / abs(mode)), shape.body, shape.coordinate))
         if progress:
             progress((j + 1) / len(speeds))
     vc, fc = critical_point(lin, speeds, reals)
@@ -174,10 +196,10 @@ def write(result: StabilityResult, out_dir: Path, title: str, plots: bool = True
     with open(files[0], "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["speed [m/s]", "mode rank [1]", "real part [1/s]", "frequency [Hz]",
-                    "damping ratio [1]"])
+                    "damping ratio [1]", "body [-]", "dominant coordinate [-]"])
         for m in result.modes:
             w.writerow([f"{m.speed:.6g}", m.rank, f"{m.real:.9g}", f"{m.frequency:.9g}",
-                        f"{m.damping_ratio:.9g}"])
+                        f"{m.damping_ratio:.9g}", m.body, m.coordinate])
     summary = {"title": title, "component": result.component, "parameter": result.parameter,
                "critical_speed_m_s": result.critical_speed,
                "critical_frequency_Hz": result.critical_frequency,

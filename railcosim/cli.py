@@ -385,10 +385,12 @@ def _stability(args) -> int:
     out_dir = Path(args.out or Path("results") / scenario.name / "stability")
     files = stability.write(result, out_dir, scenario.name, plots=not args.no_plots)
     print(f"{scenario.name}: {len(speeds)} speeds from {speeds[0]:g} to {speeds[-1]:g} m/s")
-    print(f"{'speed [m/s]':>11} {'frequency [Hz]':>14} {'damping ratio':>13}  (least damped)")
+    print(f"{'speed [m/s]':>11} {'frequency [Hz]':>14} {'damping ratio':>13}  "
+          "least damped mode: body (dominant coordinate)")
     for m in result.modes:
         if m.rank == 1:
-            print(f"{m.speed:11.2f} {m.frequency:14.3f} {m.damping_ratio:13.4f}")
+            print(f"{m.speed:11.2f} {m.frequency:14.3f} {m.damping_ratio:13.4f}  {m.body} "
+                  f"({m.coordinate})")
     if result.critical_speed is None:
         print("no linear critical speed in the range")
     else:

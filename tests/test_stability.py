@@ -61,7 +61,7 @@ def test_cli_writes_the_table_plot_and_summary(tmp_path, capsys):
         assert (tmp_path / name).stat().st_size > 0
     header = (tmp_path / "stability.csv").read_text().splitlines()[0]
     assert header == ("speed [m/s],mode rank [1],real part [1/s],frequency [Hz],"
-                      "damping ratio [1]")
+                      "damping ratio [1],body [-],dominant coordinate [-]")
 
 
 @pytest.mark.parametrize("args, message", [

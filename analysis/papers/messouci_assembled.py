@@ -1,0 +1,166 @@
+"""Messouci's example vehicle on our FMU models: a ``MessouciVehicle`` (the paper's table,
+``railcosim.analysis.papers.messouci``) turned into the parameter values of the scenario
+``scenarios/messouci_fig4.toml`` (the CoachMessouci car body on two Y32Bogie models and a
+rigid track), so that the assembled models and the paper's equations are compared on the
+same data, figure by figure.
+
+The mapping (SI; the scenario file's header says why each is so):
+
+    body_mass, body_rho_x, body_rho_z   body.mass, body.roll_inertia = M Q_x^2,
+                                        body.yaw_inertia = M Q_z^2 (s0 is not modelled)
+    secondary_k*, secondary_c*          secondary.stiffness_*, damping_* = 4 x per spring
+    antiyaw_stiffness, antiyaw_lever    secondary.yaw_stiffness = 2 K0_bar b0_bar^2 (eq 1)
+    bogie_mass, bogie_rho_*             frame.mass, frame.*_inertia = M Q^2
+    wheelset_mass + axlebox_mass        wheelset.mass; roll/yaw m rho_z^2 + m_hat d^2; spin
+                                        m rho_y^2
+    primary_k*, primary_c*              primary.stiffness_*, damping_* = 2 x per axle box
+    c_phi, c_phi_trailing               axle.torsional_damping = the larger, and
+                                        axle{1,2}.torsional_damping_factor
+    conicity, contact_angle, ...        contact.conicity, contact.contact_angle,
+                                        contact.rail_profile_radius, contact.rolling_radius,
+                                        contact.half_gauge
+    axle_mass (eq 37)                   static.axle_load = W g (g = 9.80665 m/s^2)
+    semi_wheelbase, semi_bogie_distance axle{1,2}.x, pivot.half_distance, the bogies' start
+                                        positions and the track's axle offsets
+
+The heights of the table are the car body's defaults (``COACH_MESSOUCI``) and are not
+mapped; ``gravity_factor`` has no counterpart (our gravitational stiffness comes from the
+contact geometry itself): a vehicle with gravity_factor != 1 is refused.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Iterable
+
+from railcosim.fmus.common.units import GRAVITY
+from railcosim.master.errors import ScenarioError
+from railcosim.master.scenario import Scenario, find_scenario
+
+from .. import stability_map as sm
+from .messouci import MESSOUCI_VEHICLE, MessouciVehicle
+
+#: The scenario every figure starts from.
+SCENARIO = "messouci_fig4"
+BOGIES = ("bogie1", "bogie2")
+#: The speed the maps vary: the car body's (the bogies read it, speed.source = "carbody").
+SPEED = ("body", "initial.speed")
+#: Fields of MessouciVehicle that the assembled model does not take (module docstring).
+NOT_MAPPED = ("gravity", "gravity_factor", "body_cg_offset", "body_product_xz",
+              "body_cg_height", "secondary_half_height", "secondary_damper_height",
+              "bogie_cg_height", "primary_half_height", "secondary_spring_base",
+              "secondary_damper_base", "axle_radius", "body_rho_y", "bogie_rho_y",
+              "secondary_half_spacing_x", "secondary_half_spacing_y", "primary_half_spacing",
+              "antiyaw_lever")
+
+
+def overrides(p: MessouciVehicle) -> dict[str, dict[str, float]]:
+    """{component: {parameter: value}} of the scenario for the vehicle ``p``."""
+    if p.gravity_factor != 1.0:
+        raise ScenarioError(f"messouci_assembled: gravity_factor = {p.gravity_factor!r} has "
+                            "no counterpart in the assembled model (its gravitational "
+                            "stiffness comes from the contact geometry); allowed: 1")
+    c1, c2 = p.wheelset_c_phi(1), p.wheelset_c_phi(2)
+    c_top = max(c1, c2)
+    factors = (1.0, 1.0) if c_top == 0.0 else (c1 / c_top, c2 / c_top)
+    bogie = {
+        "frame.mass": p.bogie_mass,
+        "frame.roll_inertia": p.bogie_mass * p.bogie_rho_x ** 2,
+        "frame.pitch_inertia": p.bogie_mass * p.bogie_rho_y ** 2,
+        "frame.yaw_inertia": p.bogie_mass * p.bogie_rho_z ** 2,
+        "wheelset.mass": p.wheelset_mass + p.axlebox_mass,
+        "wheelset.roll_yaw_inertia": (p.wheelset_mass * p.wheelset_rho_z ** 2
+                                      + p.axlebox_mass * p.primary_half_spacing ** 2),
+        "wheelset.spin_inertia": p.wheelset_mass * p.wheelset_rho_y ** 2,
+        "primary.half_spacing": p.primary_half_spacing,
+        "primary.stiffness_x": 2.0 * p.primary_kx,
+        "primary.stiffness_y": 2.0 * p.primary_ky,
+        "primary.stiffness_z": 2.0 * p.primary_kz,
+        "primary.damping_x": 2.0 * p.primary_cx,
+        "primary.damping_y": 2.0 * p.primary_cy,
+        "axle.torsional_damping": c_top,
+        "axle1.torsional_damping_factor": factors[0],
+        "axle2.torsional_damping_factor": factors[1],
+        "axle1.x": p.semi_wheelbase,
+        "axle2.x": -p.semi_wheelbase,
+        "static.axle_load": p.axle_mass * GRAVITY,
+        "contact.conicity": p.conicity,
+        "contact.contact_angle": p.contact_angle,
+        "contact.rail_profile_radius": p.rail_profile_radius,
+        "contact.rolling_radius": p.rolling_radius,
+        "contact.half_gauge": p.half_gauge,
+    }
+    a = p.semi_bogie_distance
+    body = {
+        "body.mass": p.body_mass,
+        "body.roll_inertia": p.body_mass * p.body_rho_x ** 2,
+        "body.yaw_inertia": p.body_mass * p.body_rho_z ** 2,
+        "pivot.half_distance": a,
+        "secondary.stiffness_x": 4.0 * p.secondary_kx,
+        "secondary.stiffness_y": 4.0 * p.secondary_ky,
+        "secondary.stiffness_z": 4.0 * p.secondary_kz,
+        "secondary.damping_x": 4.0 * p.secondary_cx,
+        "secondary.damping_y": 4.0 * p.secondary_cy,
+        "secondary.damping_z": 4.0 * p.secondary_cz,
+        "secondary.yaw_stiffness": 2.0 * p.antiyaw_stiffness * p.antiyaw_lever ** 2,
+    }
+    track = {f"axle{n}.offset": x for n, x in
+             enumerate((a + p.semi_wheelbase, a - p.semi_wheelbase,
+                        -a + p.semi_wheelbase, -a - p.semi_wheelbase), start=1)}
+    out = {"body": body, "track": track}
+    for name, sign in zip(BOGIES, (1.0, -1.0)):
+        out[name] = {**bogie, "start_position": sign * a}
+    return out
+
+
+def scenario(p: MessouciVehicle = MESSOUCI_VEHICLE, terms: dict | None = None) -> Scenario:
+    """The scenario of ``p``: ``SCENARIO`` with ``overrides(p)`` written into its
+    components, and ``terms`` (bogie parameters, e.g. {"contact.spin_moment": False}) on
+    both bogies."""
+    sc = copy.deepcopy(Scenario.from_file(find_scenario(SCENARIO)))
+    for comp, values in overrides(p).items():
+        sc.component(comp).parameters.update(values)
+    for name in BOGIES:
+        sc.component(name).parameters.update(terms or {})
+    return sc
+
+
+#: MessouciVehicle fields and the scenario parameter a map over them sets (c_phi: every
+#: wheelset's damper, as the paper's Figs 4-10 vary it).
+MAP_PARAMETERS = {"c_phi": "axle.torsional_damping", "conicity": "contact.conicity",
+                  "primary_kx": "primary.stiffness_x", "primary_ky": "primary.stiffness_y",
+                  "antiyaw_stiffness": "body.secondary.yaw_stiffness"}
+#: Factor from the paper's value of a MAP_PARAMETERS field to the scenario parameter's.
+MAP_FACTORS = {"primary_kx": 2.0, "primary_ky": 2.0}
+
+
+def critical_speeds(p: MessouciVehicle, speeds: Iterable[float],
+                    terms: dict | None = None) -> dict:
+    """The first and second critical speeds [m/s] and every crossing of the assembled
+    vehicle ``p`` on the speed grid (``stability_map.map_column`` of one value, in this
+    process)."""
+    sc = scenario(p, terms)
+    target = [("bogie1", "axle.torsional_damping"), ("bogie2", "axle.torsional_damping")]
+    value = sc.component("bogie1").parameters["axle.torsional_damping"]
+    return sm.map_column(sc, target, value, [float(v) for v in speeds], *SPEED)
+
+
+def stability_map(p: MessouciVehicle, name: str, values: Iterable[float],
+                  speeds: Iterable[float], workers: int | None = 0,
+                  terms: dict | None = None, progress: bool = False) -> sm.StabilityMap:
+    """The map of the MessouciVehicle field ``name`` (one of ``MAP_PARAMETERS``) over
+    ``values`` (the paper's units: per axle box for K_x) against ``speeds`` [m/s] on the
+    assembled vehicle ``p``; the map's values are the scenario parameter's."""
+    if name not in MAP_PARAMETERS:
+        raise ScenarioError(f"messouci_assembled: no map over '{name}'; allowed: "
+                            f"{', '.join(MAP_PARAMETERS)}")
+    factor = MAP_FACTORS.get(name, 1.0)
+    if name == "antiyaw_stiffness":
+        factor = 2.0 * p.antiyaw_lever ** 2
+    vals = [factor * float(v) for v in values]
+    sc = scenario(p, terms)
+    if name == "c_phi" and p.c_phi_trailing is not None:
+        raise ScenarioError("messouci_assembled: a c_phi map sets every wheelset's damper; "
+                            "c_phi_trailing must be None")
+    return sm.stability_map(sc, MAP_PARAMETERS[name], vals, [float(v) for v in speeds],
+                            *SPEED, workers=workers, progress=progress)
