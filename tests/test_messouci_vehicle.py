@@ -162,3 +162,17 @@ def test_cosimulation_agrees_with_the_map(fmu_dir, run_dir, case, stop):
         assert np.sign(rate) == np.sign(linear) == (1 if case == "outside" else -1)
         assert rate == pytest.approx(linear, rel=0.25), (bogie, rate, linear)
         assert res[f"{bogie}.axle1.right.flange_normal_force"].max() == 0.0
+
+
+def test_paper_data_map_onto_the_scenario(fig4):
+    """messouci_assembled.overrides of the paper's table (Fig. 4 values) are the values the
+    scenario and the car body's defaults already hold: one mapping, two spellings."""
+    from railcosim.analysis.papers import messouci_assembled as ma
+
+    asm = Assembly.from_scenario(fig4)
+    for comp, values in ma.overrides(P).items():
+        held = asm.model(comp).p
+        for name, value in values.items():
+            assert held[name] == pytest.approx(value, rel=1e-6), (comp, name)
+    with pytest.raises(Exception, match="gravity_factor = 10.0"):
+        ma.overrides(replace(P, gravity_factor=10.0))
