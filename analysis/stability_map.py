@@ -404,7 +404,9 @@ class StabilityMap:
     unit: str = "1"  #: SI unit of the map parameter
 
     def column(self, value: float) -> dict | None:
-        return next((c for c in self.columns if c["value"] == value), None)
+        """The column of ``value`` (equal to 1e-12 relative), None if absent or failed."""
+        return next((c for c in self.columns
+                     if math.isclose(c["value"], value, rel_tol=1e-12)), None)
 
 
 def stability_map(scenario: Scenario, parameter: str, values, speeds,
@@ -549,26 +551,28 @@ def plot(m: StabilityMap, path: Path, title: str | None = None, ax=None) -> Path
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.patches import Patch, Rectangle
+    from matplotlib.patches import Rectangle
 
     own = ax is None
     if own:
         fig, ax = plt.subplots(figsize=(7.5, 4.8))
     log = m.scale == "log"
     edges = _edges(m.values, log)
+    label = "stable"     # on the first patch only: a later ax.legend() still shows it
     for k, v in enumerate(m.values):
         c = m.column(v)
         for lo, hi in stable_intervals(c, m.speeds) if c is not None else ():
             ax.add_patch(Rectangle((edges[k], lo), edges[k + 1] - edges[k], hi - lo,
-                                   color="C2", alpha=0.25, lw=0))
+                                   color="C2", alpha=0.25, lw=0, label=label))
+            label = None
     vals = [c["value"] for c in m.columns]
     first = [c["first_critical_speed_m_s"] for c in m.columns]
     second = [c["second_critical_speed_m_s"] for c in m.columns]
     if any(math.isfinite(f) for f in first):
-        ax.plot(vals, first, "s-", color="C0", ms=4, label="first critical speed")
+        ax.plot(vals, first, "s-", color="C0", ms=4, label="first critical speed (stable above)")
     if any(math.isfinite(s) for s in second):
         ax.plot(vals, [s if math.isfinite(s) else np.nan for s in second], "o-", color="C3",
-                ms=4, label="second critical speed")
+                ms=4, label="second critical speed (unstable above)")
     for kind, marker in (("static", "^"), ("oscillatory", ".")):
         pts = [(c["value"], x["speed_m_s"]) for c in m.columns for x in c["crossings"]
                if x["kind"] == kind]
@@ -579,8 +583,7 @@ def plot(m: StabilityMap, path: Path, title: str | None = None, ax=None) -> Path
         ax.axvline(f["value"], color="k", ls=":", lw=1)
     if m.failures:
         ax.plot([], [], "k:", label=f"failed ({len(m.failures)})")
-    handles, _ = ax.get_legend_handles_labels()
-    ax.legend(handles=[Patch(color="C2", alpha=0.25, label="stable"), *handles], fontsize=7)
+    ax.legend(fontsize=7)
     if log:
         ax.set_xscale("log")
     ax.set_xlim(edges[0], edges[-1])

@@ -1,6 +1,6 @@
 """Linear stability report: regenerates ``docs/stability.md`` and ``docs/stability/*.png``.
 
-    python validation/stability_report.py          # about 2 min on the development machine
+    python validation/stability_report.py          # about 3.5 min on the development machine
 
 * The Y32 bogie of Mazilu 2009 with the seed 001 scenario's contact (``SEED001``: eq 18 on
   the linearised S1002/UIC 60 geometry, our 3-D creepage terms on) on the elastic and on a
@@ -13,6 +13,10 @@
 * Our eigenvalue analysis of the Dumitru et al. bogie data (on the bogie's default contact,
   ``BOGIE_DEFAULT``: the cone with Kalker's spin creep), beside the analytic hunting
   model of ``railcosim.analysis.papers.dumitru_hunting`` (``docs/dumitru_hunting.md``).
+* Two stability maps (``railcosim.analysis.stability_map``, every eigenvalue, every
+  boundary along speed): the seed 001 Y32 over the conicity, and the Dumitru et al. bogie
+  over its primary lateral stiffness k_y between the printed value and the one of the
+  stated k_y*, beside the analytic model's critical speed.
 * Our contact term by term against Mazilu 2009's: from the paper's model (eq 18 without
   spin, the linearised profile, none of our 3-D terms) through the seed 001 scenario (the
   3-D terms added) and spin creep to the bogie's default parameters (the cone), one term at
@@ -40,6 +44,7 @@ sys.path.insert(0, str(ROOT))
 
 from railcosim.master import load_scenario  # noqa: E402
 from railcosim.master.errors import ScenarioError  # noqa: E402
+from railcosim.analysis import stability_map as sm  # noqa: E402
 from railcosim.analysis.papers import dumitru_hunting  # noqa: E402
 from railcosim.fmus.bogie.model import Y32BogieModel  # noqa: E402
 from railcosim.analysis.stability import (analyse, critical_speed, parse_range,  # noqa: E402
@@ -87,6 +92,13 @@ BOGIE_DEFAULT = {"contact.creep_law": "kalker-eq18", **CONE, **ALL_TERMS}
 #: creep laws with spin of the term-by-term table (the first is the bogie's default)
 SPIN_LAWS = ("kalker-eq18", "polach")
 TERM_SPEEDS = parse_range("40:100:2.5")
+#: the conicity map of the seed 001 Y32: values (a, b, n) and speeds [m/s]
+MAP_CONICITY = (0.05, 0.4, 8)
+MAP_SPEEDS = parse_range("20:130:5")
+#: the Dumitru et al. map: n values of k_y (log) from the stated k_y*'s to the printed one
+DUMITRU_MAP_N = 8
+DUMITRU_SPEEDS = parse_range("2:150:4")
+MAP_WORKERS = 2  #: Dask worker processes of the maps
 
 
 def y32(overrides: dict | None = None, on_rigid: bool = False):
@@ -144,8 +156,9 @@ def main() -> None:
         variants.append(("contact.conicity", g, r))
     plot_variants(variants)
     dumitru = dumitru_rows()
+    maps = {"conicity": conicity_map(variants), "dumitru": dumitru_map()}
     terms = contact_terms()
-    write_doc(elastic, on_rigid, variants, dumitru, terms)
+    write_doc(elastic, on_rigid, variants, dumitru, terms, maps)
     print(f"wrote {DOC}")
     write_section("contact_terms", "\n".join(terms_section(terms)))
     print("wrote the contact_terms section of docs/validation.md")
@@ -417,17 +430,88 @@ def terms_section(t: dict) -> list[str]:
     return lines
 
 
+def stated_stiffness_y(b) -> float:
+    """k_y per axle box [N/m] whose condensed k_y* is the stated 1.481 MN/m."""
+    kxb2 = b.stiffness_x * b.box_half_spacing ** 2
+    a2 = b.semi_wheelbase ** 2
+    return b.equivalent_stiffness * kxb2 / (kxb2 - b.equivalent_stiffness * a2)
+
+
+def dumitru_scenario(b):
+    """The Dumitru et al. bogie on the rigid track, the bogie's default contact, Kalker's
+    creep (the overrides of ``dumitru_rows``' Kalker-creep cases)."""
+    sc = rigid_track(load_scenario(BASE))
+    sc.component("bogie").parameters.update({**BOGIE_DEFAULT, **dumitru_overrides(b)})
+    return sc
+
+
+def conicity_map(variants) -> dict:
+    """The seed 001 Y32 (elastic track) mapped over ``contact.conicity`` against speed,
+    beside the critical speeds of the conicity variants (least damped mode above 1 Hz)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    a, b, n = MAP_CONICITY
+    m = sm.stability_map(y32(SEED001), "bogie.contact.conicity", np.linspace(a, b, n),
+                         MAP_SPEEDS, "bogie", "speed", scale="linear", workers=MAP_WORKERS,
+                         progress=False)
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    sm.plot(m, None, "Y32 on the elastic track, the seed 001 contact: stability map over "
+                     "the conicity (every eigenvalue)", ax=ax)
+    vs = [(v, r.critical_speed) for name, v, r in variants
+          if name == "contact.conicity" and r.critical_speed is not None]
+    ax.plot(*zip(*vs), "x", color="C1", ms=8, label="conicity variants (table above)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(PLOTS / "y32_conicity_map.png", dpi=110)
+    plt.close(fig)
+    return {"map": m, "variants": vs}
+
+
+def dumitru_map() -> dict:
+    """The Dumitru et al. bogie (rigid track, Kalker creep) mapped over its lateral primary
+    stiffness per wheelset, 2 k_y, from the stated k_y*'s k_y to the printed k_y (log),
+    beside the analytic model's lowest critical speed with the same k_y."""
+    import dataclasses
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    b = dumitru_hunting.DumitruBogie()
+    lo, hi = 2.0 * stated_stiffness_y(b), 2.0 * b.stiffness_y
+    values = np.geomspace(lo, hi, DUMITRU_MAP_N)
+    m = sm.stability_map(dumitru_scenario(b), "bogie.primary.stiffness_y", values,
+                         DUMITRU_SPEEDS, "bogie", "speed", scale="log",
+                         workers=MAP_WORKERS, progress=False)
+    f11 = kalker_f11(dumitru_overrides(b))
+    analytic = []
+    for k2 in np.geomspace(lo, hi, 40):
+        d = dataclasses.replace(b, stiffness_y=0.5 * k2, creep_ratio=f11 / b.wheel_load)
+        d = dataclasses.replace(d, equivalent_stiffness=d.equivalent_stiffness_formula())
+        analytic.append((k2, dumitru_hunting.lowest_critical_speed(d)[0]))
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    sm.plot(m, None, "Dumitru et al. bogie, rigid track, Kalker creep: stability map over "
+                     "k_y (every eigenvalue)", ax=ax)
+    ax.plot(*zip(*analytic), "--", color="k", lw=1,
+            label="analytic model (kept reading), same k_y and f11")
+    ax.set_xlabel("primary.stiffness_y: 2 k_y per wheelset [N/m]")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(PLOTS / "dumitru_stiffness_map.png", dpi=110)
+    plt.close(fig)
+    return {"map": m, "analytic": analytic}
+
+
 def dumitru_rows() -> list[dict]:
     """Our critical speed for the Dumitru data beside the analytic model with the same
     k_y* and creep coefficient (the kept sign reading)."""
     import dataclasses
 
     b = dumitru_hunting.DumitruBogie()
-    kxb2 = b.stiffness_x * b.box_half_spacing ** 2
-    a2 = b.semi_wheelbase ** 2
-    # k_y per box whose condensed k_y* is the stated 1.481 MN/m
-    ky_stated = b.equivalent_stiffness * kxb2 / (kxb2 - b.equivalent_stiffness * a2)
-    speeds = parse_range("2:150:4")
+    ky_stated = stated_stiffness_y(b)
+    speeds = DUMITRU_SPEEDS
     f11 = kalker_f11(dumitru_overrides(b))
     out = []
     for label, ky, chi_creep, frame in (
@@ -436,13 +520,13 @@ def dumitru_rows() -> list[dict]:
             ("stated k_y* (1.481 MN/m), Kalker creep", ky_stated, False, None),
             ("stated k_y*, f11 = chi Q", ky_stated, True, None),
             ("stated k_y*, f11 = chi Q, 20 kg frame", ky_stated, True, 20.0)):
-        over = {**BOGIE_DEFAULT, **dumitru_overrides(b), "primary.stiffness_y": 2.0 * ky}
+        over = {"primary.stiffness_y": 2.0 * ky}
         if chi_creep:
             over["contact.creep_factor"] = b.creep_coefficient / f11
         if frame:
             over.update({"frame.mass": frame, "frame.roll_inertia": frame,
                          "frame.pitch_inertia": frame, "frame.yaw_inertia": frame})
-        sc = rigid_track(load_scenario(BASE))
+        sc = dumitru_scenario(b)
         sc.component("bogie").parameters.update(over)
         ours = analyse(sc, speeds, n_modes=1)
         analytic = dataclasses.replace(
@@ -531,7 +615,110 @@ def _sensitivity_prose(variants) -> str:
     return " ".join(out)
 
 
-def write_doc(elastic, on_rigid, variants, dumitru, terms) -> None:
+def _crossings(c: dict) -> str:
+    """A map column's crossings in words."""
+    return "; ".join(f"{x['speed_m_s']:.2f} m/s {x['becomes']} ({x['kind']}"
+                     + (f", {x['frequency_Hz']:.2f} Hz)" if x["kind"] == "oscillatory"
+                        else ")") for x in c["crossings"]) or "none"
+
+
+def _map_cost(m) -> str:
+    evals = sum(c["evaluations"] for c in m.columns)
+    failed = (f"; {len(m.failures)} value(s) failed: "
+              + "; ".join(f"{f['value']:g}: {f['error']}" for f in m.failures)
+              if m.failures else "; no value failed")
+    return (f"{len(m.values)} values x {len(m.speeds)} speeds ({m.speeds[0]:g}-"
+            f"{m.speeds[-1]:g} m/s), {evals} Jacobians in all with the refinements (each "
+            f"crossing to {m.xtol_m_s:g} m/s + {m.rtol:g} V), {m.wall_s:.0f} s on "
+            f"{MAP_WORKERS} Dask workers{failed}")
+
+
+def _map_table(m, label: str, fmt: str) -> list[str]:
+    lines = [f"| {label} | first critical speed [m/s] | second critical speed [m/s] | "
+             "every crossing |", "|---|---|---|---|"]
+    for c in m.columns:
+        first, second = c["first_critical_speed_m_s"], c["second_critical_speed_m_s"]
+        first = "none" if np.isnan(first) else f"{first:.2f}"
+        second = f"{second:.2f}" if np.isfinite(second) else (
+            f"stable to {m.speeds[-1]:g}" if second > 0 else "none")
+        lines.append(f"| {c['value']:{fmt}} | {first} | {second} | {_crossings(c)} |")
+    return lines
+
+
+def conicity_map_section(cm: dict) -> list[str]:
+    m = cm["map"]
+    common = [(v, vc, m.column(v)) for v, vc in cm["variants"] if m.column(v) is not None]
+    diffs = [abs(c["second_critical_speed_m_s"] - vc) for v, vc, c in common
+             if np.isfinite(c["second_critical_speed_m_s"])]
+    single = all(len(c["crossings"]) == 1 and c["crossings"][0]["kind"] == "oscillatory"
+                 and c["stable_at_lowest"] for c in m.columns)
+    prose = ("At every conicity the bogie is stable from the lowest speed to one loss of "
+             "stability, oscillatory (the hunting mode), and nothing regains stability "
+             "below the grid's end: no static boundary, no second branch."
+             if single else
+             "Not every conicity has a single oscillatory loss of stability (table).")
+    if diffs:
+        prose += (f" At the conicities the table above has too ("
+                  f"{', '.join(f'{v:g}' for v, _, _ in common)}) the map's boundary and the "
+                  f"table's critical speed differ by at most {max(diffs):.1e} m/s.")
+    lines = [
+        "### The conicity as a stability map",
+        "",
+        f"`railcosim stability scenarios/{BASE.name} --map bogie.contact.conicity="
+        f"{MAP_CONICITY[0]:g}:{MAP_CONICITY[1]:g}:{MAP_CONICITY[2]} --speeds "
+        f"{MAP_SPEEDS[0]:g}:{MAP_SPEEDS[-1]:g}:{MAP_SPEEDS[1] - MAP_SPEEDS[0]:g}` on the "
+        "same contact (`analysis/stability_map.py`): unlike the table above it counts every "
+        "eigenvalue (not only the oscillatory modes above 1 Hz) and finds every boundary "
+        f"along speed; {_map_cost(m)}.",
+        "",
+        *_map_table(m, "conicity [1]", ".3g"),
+        "",
+        prose,
+        "",
+        "![y32_conicity_map](stability/y32_conicity_map.png)",
+        "",
+    ]
+    return lines
+
+
+def dumitru_map_section(dm: dict, dumitru: list[dict]) -> list[str]:
+    m = dm["map"]
+    b = dumitru_hunting.DumitruBogie()
+    lines = [
+        "### The lateral primary stiffness as a stability map",
+        "",
+        "The Kalker-creep cases of the table above differ only in k_y: the printed "
+        f"{b.stiffness_y / 1e6:g} MN/m per axle box and the {stated_stiffness_y(b) / 1e6:.3f} "
+        f"MN/m whose condensed k_y* is the stated {b.equivalent_stiffness / 1e6:.3f} MN/m. "
+        "Between the two (log-spaced, our `primary.stiffness_y` is per wheelset, 2 k_y), "
+        f"rigid track, every eigenvalue: {_map_cost(m)}. The analytic model's lowest "
+        "critical speed with the same k_y (its k_y* from the formula) and f11 is the dashed "
+        "line.",
+        "",
+    ]
+    lines += _map_table(m, "2 k_y [N/m]", ".4g")
+    ours = [c["second_critical_speed_m_s"] for c in m.columns]
+    ana = dm["analytic"]
+    rows = {d["case"]: d["ours_vc"] for d in dumitru}
+    ends = (rows.get("stated k_y* (1.481 MN/m), Kalker creep"),
+            rows.get("k_y printed (k_y* 5.44 MN/m), Kalker creep"))
+    same = all(e is not None and abs(e - o) <= 2 * (m.xtol_m_s + m.rtol * o)
+               for e, o in zip(ends, (ours[0], ours[-1])))
+    level = all(abs(v[-1] / v[-2] - 1) < 0.01 for v in (ours, [a for _, a in ana]))
+    lines += ["", ("Its ends are the table's two Kalker-creep rows (the same to the "
+                   "refinement's tolerance). " if same else
+                   "Its ends differ from the table's two Kalker-creep rows (check). ")
+              + f"Ours rises from {ours[0]:.2f} to {ours[-1]:.2f} m/s over the range, the "
+              f"analytic model's from {ana[0][1]:.2f} to {ana[-1][1]:.2f} m/s: ours is "
+              f"{100 * (ours[0] / ana[0][1] - 1):+.0f} % at the stated k_y*'s k_y and "
+              f"{100 * (ours[-1] / ana[-1][1] - 1):+.0f} % at the printed k_y"
+              + ("; both level off as k_y grows (less than 1 % between the last two values: "
+                 "k_y* tends to k_x b^2 / a^2)." if level else "."), "",
+              "![dumitru_stiffness_map](stability/dumitru_stiffness_map.png)", ""]
+    return lines
+
+
+def write_doc(elastic, on_rigid, variants, dumitru, terms, maps) -> None:
     e, r = elastic, on_rigid
     lines = [
         "# Linear stability",
@@ -591,6 +778,7 @@ def write_doc(elastic, on_rigid, variants, dumitru, terms) -> None:
         "",
         "![y32_sensitivity](stability/y32_sensitivity.png)",
         "",
+        *conicity_map_section(maps["conicity"]),
         "## The Dumitru et al. bogie: our eigenvalues beside the analytic hunting model",
         "",
         "Rigid track, the Dumitru et al. data as overrides (`docs/dumitru_hunting.md` lists "
@@ -616,6 +804,7 @@ def write_doc(elastic, on_rigid, variants, dumitru, terms) -> None:
         "a 20 kg frame (close to the paper's massless one) the frequencies agree best.",
         "",
     ]
+    lines += dumitru_map_section(maps["dumitru"], dumitru)
     lines += terms_section(terms)
     DOC.write_text("\n".join(lines))
 
