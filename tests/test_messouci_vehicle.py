@@ -9,11 +9,9 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from railcosim.analysis.hunting import envelope_rate
 from railcosim.analysis.modes import ModeNamer
 from railcosim.analysis.monolithic import Assembly
 from railcosim.analysis.papers import messouci as ms
-from railcosim.master import load_scenario, simulate
 from railcosim.master.scenario import Scenario, find_scenario
 
 P = ms.MESSOUCI_VEHICLE
@@ -130,17 +128,6 @@ def test_hunting_mode_is_named_by_its_body(fig4):
     assert body and body[0].body == "car body" and body[0].coordinate == "body.body.y"
 
 
-def _hunting_rate(scenario, speed: float) -> float:
-    """Largest real part [1/s] of the assembled model's lateral modes (dominant coordinate a
-    lateral displacement or yaw, ``ModeNamer``) between 3 and 15 Hz: the hunting modes."""
-    asm = _assembly(scenario, speed)
-    lam, vec = np.linalg.eig(asm.jacobian())
-    namer = ModeNamer(asm)
-    return max(lam[j].real for j in range(lam.size)
-               if 2 * np.pi * 3 < lam[j].imag < 2 * np.pi * 15
-               and namer.describe(vec[:, j]).coordinate.endswith((".y", ".yaw")))
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("case, stop", [("inside", 2.5), ("outside", 1.3)])
 def test_cosimulation_agrees_with_the_map(fmu_dir, run_dir, case, stop):
@@ -149,19 +136,16 @@ def test_cosimulation_agrees_with_the_map(fmu_dir, run_dir, case, stop):
     110 % grows, on the tread (no flange contact), at the rate of the linear hunting mode:
     measured -1.54 against -1.53 1/s inside and +1.27 against +1.49 1/s outside (the
     creep and the contact angle are no longer linear at 3-4 mm)."""
-    sc = load_scenario(find_scenario(f"messouci_fig4_{case}"))
-    sc.simulation.stop_time = stop
-    run = simulate(sc, run_dir)
-    assert run.completed, run.error
-    res = run.results
-    speed = sc.component("body").parameters["initial.speed"]
-    linear = _hunting_rate(Scenario.from_file(find_scenario("messouci_fig4")), speed)
-    for bogie in ("bogie1", "bogie2"):
-        rate, peaks = envelope_rate(res.time, res[f"{bogie}.axle1.wheelset.lateral"], 0.3)
-        assert peaks >= 10
-        assert np.sign(rate) == np.sign(linear) == (1 if case == "outside" else -1)
-        assert rate == pytest.approx(linear, rel=0.25), (bogie, rate, linear)
-        assert res[f"{bogie}.axle1.right.flange_normal_force"].max() == 0.0
+    from railcosim.analysis.papers import messouci_assembled as ma
+
+    r = ma.cosimulate_point(f"messouci_fig4_{case}", stop, run_dir)
+    assert r["completed"], r["error"]
+    linear = r["linear_real_1_s"]
+    assert np.sign(linear) == (1 if case == "outside" else -1)
+    for bogie, b in r["bogies"].items():
+        assert b["peaks"] >= 10
+        assert b["rate_1_s"] == pytest.approx(linear, rel=0.25), (bogie, b, linear)
+        assert b["flange_force_max_N"] == 0.0
 
 
 def test_paper_data_map_onto_the_scenario(fig4):

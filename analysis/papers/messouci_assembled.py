@@ -164,3 +164,51 @@ def stability_map(p: MessouciVehicle, name: str, values: Iterable[float],
                             "c_phi_trailing must be None")
     return sm.stability_map(sc, MAP_PARAMETERS[name], vals, [float(v) for v in speeds],
                             *SPEED, workers=workers, progress=progress)
+
+
+def cosimulate_point(scenario_name: str, stop: float, out_dir) -> dict:
+    """Co-simulate a point of a map (a scenario of the FMUs, e.g. ``messouci_fig4_inside``)
+    for ``stop`` seconds and compare the growth rate of each bogie's leading wheelset
+    (``analysis.hunting.envelope_rate`` from 0.3 s on) with the real part of the linear
+    hunting mode of the same scenario centred (the least damped mode between 3 and 15 Hz
+    whose dominant coordinate is a lateral displacement or yaw, ``analysis.modes``).
+
+    Returns the speed [m/s], the linear mode (real part [1/s], frequency [Hz]), per bogie the
+    fitted rate [1/s], the peaks used, the largest lateral displacement [m] and flange
+    normal force [N], the CPU time [s] and the bogie 1 trace (time [s], lateral [m])."""
+    import time as _time
+
+    import numpy as np
+
+    from railcosim.master import load_scenario, simulate
+
+    from ..hunting import envelope_rate
+    from ..modes import ModeNamer
+    from ..monolithic import Assembly
+
+    sc = load_scenario(find_scenario(scenario_name))
+    sc.simulation.stop_time = float(stop)
+    t0 = _time.process_time()
+    run = simulate(sc, out_dir)
+    cpu = _time.process_time() - t0
+    res = run.results
+    asm = Assembly.from_scenario(sc, {b: {"initial.lateral": 0.0} for b in BOGIES})
+    lam, vec = np.linalg.eig(asm.jacobian())
+    namer = ModeNamer(asm)
+    hunting = [lam[j] for j in range(lam.size) if 2 * np.pi * 3 < lam[j].imag < 2 * np.pi * 15
+               and namer.describe(vec[:, j]).coordinate.endswith((".y", ".yaw"))]
+    mode = max(hunting, key=lambda z: z.real)
+    out = {"scenario": scenario_name, "speed_m_s": float(sc.component(SPEED[0]).parameters[
+        SPEED[1]]), "stop_s": float(stop), "completed": run.completed, "error": run.error,
+           "linear_real_1_s": float(mode.real),
+           "linear_frequency_Hz": float(mode.imag / (2 * np.pi)), "cpu_s": cpu, "bogies": {}}
+    for b in BOGIES:
+        y = res[f"{b}.axle1.wheelset.lateral"]
+        rate, peaks = envelope_rate(res.time, y, 0.3)
+        out["bogies"][b] = {"rate_1_s": rate, "peaks": peaks,
+                            "max_lateral_m": float(np.abs(y).max()),
+                            "flange_force_max_N": float(
+                                res[f"{b}.axle1.right.flange_normal_force"].max())}
+    out["time_s"] = res.time.tolist()
+    out["lateral_m"] = res["bogie1.axle1.wheelset.lateral"].tolist()
+    return out
