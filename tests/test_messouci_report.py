@@ -55,3 +55,17 @@ def test_free_wheel_divergence_is_the_spin_creep_loop():
     variants = list(e["variants"].values())
     assert variants[0] == pytest.approx(e["rate"])
     assert all(v < 0.0 for v in variants[1:])
+
+
+def test_fig9_free_wheels_with_antiyaw_stable_below_the_limit_conicity():
+    """Section 5.2.1 (Figs 9-10, K0_bar = 3.6 MN/m, K_x = 10 MN/m): "the vehicle is stable
+    even when C_phi falls to zero" holds at Fig. 9's gamma_e = 0.1 (stable from the lowest
+    speed to a second critical speed); the report's limit conicity separates it from Fig.
+    10's gamma_e = 0.2 (tests/test_messouci_paper.py's strict xfail)."""
+    p = replace(ms.MESSOUCI_VEHICLE, c_phi=0.0, primary_kx=10e6, conicity=0.1)
+    r = rep.crit(p)
+    assert r.stable_at_start and 50.0 < r.second < np.inf
+    limit = rep.free_wheel_limit_conicity(p)
+    assert 0.1 < limit < 0.2
+    assert ms.abscissa(replace(p, conicity=limit - 0.005), 1.0) < 0.0
+    assert ms.abscissa(replace(p, conicity=limit + 0.005), 1.0) > 0.0

@@ -238,7 +238,26 @@ def free_wheels(assembled: Assembled = None) -> dict:
                 "abscissa": {v: ms.abscissa(p, v, model) for v in (1.0, 5.0, 30.0, 100.0)}}
     p = cases["antiyaw_kx10"]
     out["explanation"] = explain_free_wheels(p)
+    out["sweep"] = {(ge, k0, kx): crit(replace(P, c_phi=0.0, conicity=ge, antiyaw_stiffness=k0,
+                                               primary_kx=kx))
+                    for ge in FREE_CONICITIES for k0 in (0.0, K0) for kx in FREE_KX}
+    out["limit_conicity"] = free_wheel_limit_conicity(replace(p, conicity=0.1))
     return out
+
+
+FREE_CONICITIES = (0.1, 0.125, 0.15, 0.2, 0.3)   #: gamma_e of the C_phi = 0 sweep [1]
+FREE_KX = (5e6, 10e6, 39e6)                       #: K_x of the C_phi = 0 sweep [N/m]
+
+
+def free_wheel_limit_conicity(p: ms.MessouciVehicle, speed: float = 1.0) -> float:
+    """The gamma_e [1] above which the free-wheel vehicle ``p`` (C_phi = 0) diverges: the
+    divergence rate grows as V (quasi-static drift), so its sign is found at ``speed``
+    [m/s]; Brent's method on gamma_e in 0.1-0.3 to 1e-4."""
+    def absc(ge):
+        return ms.abscissa(replace(p, conicity=ge), speed)
+    if (absc(0.1) < 0) == (absc(0.3) < 0):
+        return math.nan
+    return float(optimize.brentq(absc, 0.1, 0.3, xtol=1e-4))
 
 
 def eigen_terms(p: ms.MessouciVehicle, speed: float, drop: tuple[int, int] | None = None,
@@ -447,6 +466,9 @@ def effects(models=MODELS, assembled: Assembled = None) -> list[dict]:
     return rows
 
 
+GRAVITY_C_PHI = C_PHI[::2]   #: 3 points per decade [N m s/rad]
+
+
 def gravity_first_max(models=MODELS, assembled: Assembled = None) -> dict:
     """Section 6: with the gravitational stiffness x 10 "the maximum is about 0.5 m/s": the
     largest first critical speed over the C_phi grid (K_x = 5 MN/m, K0_bar = 0, gamma_e
@@ -455,7 +477,7 @@ def gravity_first_max(models=MODELS, assembled: Assembled = None) -> dict:
     for model in models:
         for factor in (1.0, 10.0):
             base = replace(F5, gravity_factor=factor)
-            m = stability_map(base, model=model)
+            m = stability_map(base, c_phi=GRAVITY_C_PHI, model=model)
             firsts = np.concatenate([row["first"] for row in m.values()])
             finite = firsts[np.isfinite(firsts)]
             out[f"{model}_x{factor:g}"] = {
@@ -475,9 +497,11 @@ WORN = (1.5e3, 0.3)     #: Fig. 4 text: C_phi = 0.0015 MN m s/rad "with the whee
 #:                        completely worn out" (gamma_e 0.3, the largest of the figures)
 MAPS = {  # name: (title, K_x [N/m], K0_bar [N/m], conicities, models)
     "fig4": ("Fig. 4: K_x = 5 MN/m, K0_bar = 0", FIG4_KX, 0.0, CONICITIES, MODELS),
-    "fig4_k0": ("Fig. 4 conditions with K0_bar = 3.6 MN/m", FIG4_KX, K0, CONICITIES, MODELS),
+    "fig4_k0": ("Fig. 4 conditions with K0_bar = 3.6 MN/m", FIG4_KX, K0, CONICITIES,
+                ("full",)),
     "fig5": ("Fig. 5: K_x = 39 MN/m, K0_bar = 0", FIG5_KX, 0.0, CONICITIES, MODELS),
-    "fig5_k0": ("Fig. 5 conditions with K0_bar = 3.6 MN/m", FIG5_KX, K0, CONICITIES, MODELS),
+    "fig5_k0": ("Fig. 5 conditions with K0_bar = 3.6 MN/m", FIG5_KX, K0, CONICITIES,
+                ("full",)),
     "fig7_8": ("Figs 7-8: K0_bar = 0, K_x = 10 MN/m", 10e6, 0.0, (0.1, 0.2), ("full",)),
     "fig9_10": ("Figs 9-10: K0_bar = 3.6 MN/m, K_x = 10 MN/m", 10e6, K0, (0.1, 0.2),
                 ("full",)),
@@ -670,7 +694,12 @@ def summary(res: dict) -> dict:
                           for (name, model), m in res["maps"].items()},
         "free_wheels": {k: {"stable_range": bool(v["crossings"]),
                             "abscissa_1_per_s": {f"{s:g}": a for s, a in v["abscissa"].items()}}
-                        for k, v in fw.items() if k != "explanation"},
+                        for k, v in fw.items() if k.endswith(MODELS)},
+        "free_wheels_stable_range_m_per_s": {
+            f"ge{ge:g}_k0_{k0 / 1e6:g}MN_kx_{kx / 1e6:g}MN":
+                [jnum(r.first), jnum(r.second)] if stable_range(r) else None
+            for (ge, k0, kx), r in fw["sweep"].items()},
+        "free_wheels_limit_conicity_k0_kx10": fw["limit_conicity"],
         "free_wheels_explanation": {k: fw["explanation"][k] for k in
                                     ("rate_over_speed", "variants", "terms_at_unit_y")},
         "effects": [{"section": r["section"], "change": r["change"], "model": r["model"],
@@ -754,10 +783,14 @@ def markdown(res: dict, runtime: float) -> str:
              f"unstable at {SPEEDS[0]:g}-{SPEEDS[-1]:g} m/s (a real eigenvalue, "
              f"+{fw['no_antiyaw_full']['abscissa'][30.0]:.3f} 1/s at 30 m/s) | "
              f"{yes(not fw['no_antiyaw_full']['crossings'])} |")
-    L.append(f"| free wheels with K0_bar = 3.6 MN/m and K_x = 10 MN/m: stable | stable | "
-             f"unstable at {SPEEDS[0]:g}-{SPEEDS[-1]:g} m/s "
-             f"(+{fw['antiyaw_kx10_full']['abscissa'][30.0]:.3f} 1/s at 30 m/s) | "
-             f"{yes(bool(fw['antiyaw_kx10_full']['crossings']))} (why: below) |")
+    sw = fw["sweep"]
+    r9, r10 = sw[(0.1, K0, 10e6)], sw[(0.2, K0, 10e6)]
+    L.append(f"| free wheels with K0_bar = 3.6 MN/m and K_x = 10 MN/m: \"stable even when "
+             f"C_phi falls to zero\" (Figs 9-10: gamma_e 0.1, 0.2) | stable | gamma_e 0.1: "
+             f"{stable_text(r9)}; gamma_e 0.2: {stable_text(r10)} "
+             f"(+{fw['antiyaw_kx10_full']['abscissa'][30.0]:.3f} 1/s at 30 m/s); the limit is "
+             f"gamma_e = {fw['limit_conicity']:.3f} | {yes(stable_range(r9))} for Fig. 9, "
+             f"{yes(stable_range(r10))} for Fig. 10 (why: below) |")
     g = res["gravity"]
     L.append(f"| gravitational stiffness x 10 lowers the first critical speed, its maximum "
              f"about 0.5 m/s | 0.5 m/s | maximum over the Fig. 4 map {fnum(g['full_x10']['max_first'])} "
@@ -955,17 +988,39 @@ def markdown(res: dict, runtime: float) -> str:
                        ("antiyaw_kx10", "C_phi = 0, K0_bar = 3.6 MN/m, K_x = 10 MN/m")):
         for model in MODELS:
             v = fw[f"{key}_{model}"]
-            L.append(f"| {label} | {model} | {'yes' if v['crossings'] else 'none'} | "
+            L.append(f"| {label}, gamma_e 0.2 | {model} | "
+                     f"{'yes' if v['crossings'] else 'none'} | "
                      + " / ".join(f"{a:+.4f}" for a in v["abscissa"].values()) + " |")
+    L += ["", "C_phi = 0 over gamma_e, K0_bar and K_x (full vehicle): the stable speed range "
+          "[m/s], 'none' if unstable at every speed of the grid:", "",
+          "| gamma_e | " + " | ".join(f"K0_bar = {k0 / 1e6:g}, K_x = {kx / 1e6:g} MN/m"
+                                      for k0 in (0.0, K0) for kx in FREE_KX) + " |",
+          "|---|" + "---|" * (2 * len(FREE_KX))]
+    for ge in FREE_CONICITIES:
+        L.append(f"| {ge:g} | " + " | ".join(stable_text(sw[(ge, k0, kx)], short=True)
+                                            for k0 in (0.0, K0) for kx in FREE_KX) + " |")
+    L += ["", "Without the anti-yaw restraint the free wheels are unstable at every speed for "
+          f"every gamma_e and K_x here ({yes(not any(stable_range(sw[(ge, 0.0, kx)]) for ge in FREE_CONICITIES for kx in FREE_KX))}, "
+          "section 5.1). With K0_bar = 3.6 MN/m and K_x = 10 MN/m the free-wheel vehicle is "
+          f"stable up to the second critical speed for gamma_e below {fw['limit_conicity']:.3f} "
+          "(the sign of the divergence rate at 1 m/s, by Brent's method on gamma_e): Fig. 9's "
+          "gamma_e = 0.1 has it, Fig. 10's 0.2 does not. The paper's remark, \"gathered from "
+          "the curves\" of both, holds for one of the two in our model. "
+          "tests/test_messouci_paper.py's strict xfail checks it at gamma_e 0.2 only.", ""]
     t = e["terms_at_unit_y"]
-    L += ["", f"Why the second case is unstable here (measured, full vehicle, {e['speed']:g} "
+    L += [f"Why the vehicle of Fig. 10 (gamma_e 0.2, K0_bar = 3.6 MN/m, K_x = 10 MN/m, "
+          f"C_phi = 0) is unstable here (measured, full vehicle, {e['speed']:g} "
           f"m/s): one real eigenvalue, +{e['rate']:.3f} 1/s = {e['rate_over_speed']:.4f} V, "
           "a slow lateral drift of the whole vehicle (eigenvector, wheelset 11 y = 1: body y "
           f"{e['mode']['body.y']:.2f}, bogies {e['mode']['bogie1.y']:.2f} / "
           f"{e['mode']['bogie2.y']:.2f}, wheelsets {e['mode']['wheelset12.y']:.2f} to "
-          f"{e['mode']['wheelset22.y']:.2f}; every yaw {e['mode']['wheelset11.yaw']:.3f} "
-          "rad per m of y). Free wheels transmit no longitudinal creep moment, so nothing "
-          "ties the wheelset's yaw to its lateral position but the spin creep. Per wheelset "
+          f"{e['mode']['wheelset22.y']:.2f}; wheelset yaws "
+          f"{min(e['mode'][f'wheelset{k}{i}.yaw'] for k in (1, 2) for i in (1, 2)):.3f}-"
+          f"{max(e['mode'][f'wheelset{k}{i}.yaw'] for k in (1, 2) for i in (1, 2)):.3f} "
+          "rad per m of y). With free wheels the longitudinal creep forces give no yaw moment "
+          "from a lateral displacement (each wheel's spin takes up its rolling-radius "
+          "difference), so only the spin creep ties the wheelset's yaw to its lateral "
+          "position. Per wheelset "
           "and metre of y, eq 35 gives: the gravitational stiffness W g xi = "
           f"{-t['gravity_lateral_N_per_m'] / 1e6:.2f} MN/m (restoring), the spin creep's "
           f"lateral force -2 C23 chi s = {t['spin_lateral_N_per_m'] / 1e6:.2f} MN/m "
@@ -988,9 +1043,12 @@ def markdown(res: dict, runtime: float) -> str:
           f"{fnum(e['printed']['antiyaw_kx10'][1])} m/s, but so are the free wheels *without* "
           f"anti-yaw restraint ({fnum(e['printed']['no_antiyaw'][0])} to "
           f"{fnum(e['printed']['no_antiyaw'][1])} m/s), against section 5.1: no reading of "
-          "this term satisfies both statements in this model. The anti-yaw restraint hardly "
-          "acts on the diverging mode, a lateral drift of the whole vehicle with all yaws "
-          "nearly equal.", "",
+          "this term satisfies both statements in this model at gamma_e 0.2. The anti-yaw "
+          "restraint and K_x = 10 MN/m lower the divergence rate at 30 m/s from "
+          f"{fw['no_antiyaw_full']['abscissa'][30.0]:.3f} to "
+          f"{fw['antiyaw_kx10_full']['abscissa'][30.0]:.3f} 1/s at gamma_e 0.2 (by stiffening "
+          "the yaw that closes the loop) and remove it at the smaller gamma_e, where the spin "
+          "creep's yaw moment (C33 and s both grow with gamma_e) is weaker.", "",
           "![Figs 7-10](messouci/fig7_10.png)", "",
           "Figs 7-10's K_x and C_phi range are not printed: K_x = 10 MN/m (the remark), "
           "gamma_e 0.1 and 0.2 as the captions. Second critical speed [m/s] at C_phi = "
@@ -1039,7 +1097,7 @@ def markdown(res: dict, runtime: float) -> str:
           "There is a positive effect on the second critical speed, which is slightly "
           "affected.\" Read: `gravity_factor = 10` (W g xi and W g eps0 gamma0 of eq 35); the "
           "maximum over the Fig. 4 map (K_x = 5 MN/m, K0_bar = 0, gamma_e 0.1-0.3, C_phi "
-          f"{C_PHI[0]:g}-{C_PHI[-1]:g}).", "",
+          f"{GRAVITY_C_PHI[0]:g}-{GRAVITY_C_PHI[-1]:g}, {len(GRAVITY_C_PHI)} points).", "",
           "| gravity | max first critical speed over the map [m/s] | at C_phi [N m s/rad] | per "
           "gamma_e 0.1 / 0.2 / 0.3 |", "|---|---|---|---|"]
     for key, label in (("full_x1", "x 1"), ("full_x10", "x 10")):
@@ -1088,6 +1146,15 @@ def falling_from(row: dict) -> float:
     while n > 0 and np.isfinite(second[n - 1]) and second[n - 1] >= second[n]:
         n -= 1
     return float(row["c_phi"][n])
+
+
+def stable_text(r: ms.CriticalSpeeds, short: bool = False) -> str:
+    """The stable speed range of a CriticalSpeeds [m/s], or that there is none."""
+    if not stable_range(r):
+        return "none" if short else f"unstable at {SPEEDS[0]:g}-{SPEEDS[-1]:g} m/s"
+    lo = f"< {SPEEDS[0]:g}" if r.stable_at_start else f"{r.first:.3g}"
+    text = f"{lo} to {fnum(r.second)}"
+    return text if short else "stable from " + text + " m/s"
 
 
 def nearest_crossings(cr: list[dict]) -> dict:
