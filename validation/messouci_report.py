@@ -3,7 +3,13 @@
 its plots ``docs/messouci/*.png`` with a CSV beside each, and
 ``docs/messouci/messouci_summary.json`` (the key figures, for tests to read).
 
-    nice python validation/messouci_report.py [--out docs]     # about 1 min on one core
+    nice python validation/messouci_report.py [--out docs]    # about 1.6 min CPU, one core
+    nice python validation/messouci_report.py --assembled     # + our FMU models (slow)
+
+``--assembled`` adds validation/messouci_vehicle.py's section "Our FMU models beside the
+paper's equations" (the same data through our assembled FMU models, and two co-simulated
+points) and keeps its results in results/messouci_assembled.json, from which a later run
+without the flag writes that section again.
 
 Every figure and statement of Messouci's sections 5-6 that the extracted text gives is
 computed on the full vehicle (25 coordinates), with the half vehicle the paper computed
@@ -726,8 +732,10 @@ def markdown(res: dict, runtime: float) -> str:
          "readings R1-R20 listed below): the **full** vehicle (body, two bogies, four "
          "wheelsets with a spin coordinate per wheel: 25 coordinates, 42 eigenvalues), and "
          "where it matters the **half** vehicle the paper computed with (R20: half body, one "
-         "bogie, two wheelsets, 22 eigenvalues). The assembled model (our FMU models) is not "
-         "in this report yet.", "",
+         "bogie, two wheelsets, 22 eigenvalues). Our assembled FMU models on the same data: "
+         "the section \"Our FMU models beside the paper's equations\" at the end "
+         "(`validation/messouci_vehicle.py`), when this report was run with `--assembled`.",
+         "",
          "The figures' curves are not in the extracted text: only the numbers and trends the "
          "text states are compared, never a number read off a figure caption.", "",
          f"Numerics: every critical speed is a crossing of the imaginary axis on the speed grid "
@@ -1211,10 +1219,40 @@ def c_phi_for_first(res: dict, speed: float, conicity: float = 0.2) -> float:
     return float(10 ** np.interp(math.log10(speed), f[::-1], c[::-1]))
 
 
+#: Where ``--assembled`` keeps validation/messouci_vehicle.py's results, so that a later run
+#: without it still writes that section (results/ is not tracked).
+ASSEMBLED_JSON = ROOT / "results" / "messouci_assembled.json"
+
+
+def assembled_section(run: bool, plots: Path, workers: int | None = None) -> str:
+    """validation/messouci_vehicle.py's section "Our FMU models beside the paper's
+    equations": computed when ``run`` (slow: FMU builds, linearisations on Dask workers, two
+    co-simulations; saved to ASSEMBLED_JSON), else from ASSEMBLED_JSON if present."""
+    import messouci_vehicle as mv   # validation/ is on sys.path as this script's folder
+    if run:
+        res = mv.compute(workers, ROOT / "results" / "messouci_cosim",
+                         progress=sys.stderr.isatty())
+        ASSEMBLED_JSON.parent.mkdir(parents=True, exist_ok=True)
+        ASSEMBLED_JSON.write_text(json.dumps(res, default=str, indent=1))
+    elif ASSEMBLED_JSON.exists():
+        res = json.loads(ASSEMBLED_JSON.read_text())
+    else:
+        return ("## Our FMU models beside the paper's equations\n\nNot in this run: "
+                "`python validation/messouci_report.py --assembled` computes it "
+                "(`validation/messouci_vehicle.py`).\n")
+    mv.plot_cosim(res, plots / "cosim.png")
+    return mv.markdown(res)
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", type=Path, default=ROOT / "docs",
                     help="folder of messouci.md and messouci/ (default: docs)")
+    ap.add_argument("--assembled", action="store_true",
+                    help="also run validation/messouci_vehicle.py on our FMU models (slow); "
+                         f"without it that section comes from {ASSEMBLED_JSON.name} if present")
+    ap.add_argument("--workers", type=int, default=None,
+                    help="Dask workers of --assembled (default: railcosim's)")
     args = ap.parse_args(argv)
     t0 = time.process_time()
     res = compute()
@@ -1230,7 +1268,9 @@ def main(argv=None) -> None:
     res["summary"]["runtime_s"] = runtime
     (plots / "messouci_summary.json").write_text(json.dumps(res["summary"], indent=1,
                                                             default=jnum) + "\n")
-    (args.out / "messouci.md").write_text(markdown(res, runtime))
+    text = markdown(res, runtime).rstrip() + "\n\n"
+    text += assembled_section(args.assembled, plots, args.workers).rstrip() + "\n"
+    (args.out / "messouci.md").write_text(text)
     print(f"wrote {args.out / 'messouci.md'} and {plots}/ in {runtime:.0f} s CPU")
 
 
