@@ -43,8 +43,15 @@ eigenvalue.  Three rules, applied in this order to each Jacobian J:
 3. **Neutral eigenvalues.**  Of the remaining eigenvalues, those with
    |Re lambda| <= tau = ``NEUTRAL_REL`` x max |lambda| (tau relative to the spectrum's
    scale, which the finite-difference Jacobian's rounding follows) are *neutral*: a zero
-   the first two rules do not see, computed as +-1e-13.  A neutral eigenvalue is neither
-   stable nor unstable: it does not make the system unstable.
+   the first two rules do not see, an undamped pair.  A neutral eigenvalue is neither
+   stable nor unstable: it does not make the system unstable.  tau must stay far below
+   the slowest genuine modes, and max |lambda| is the stiff contact's (~1e6 1/s on the
+   Messouci coach at 0.05 m/s, growing as 1/V), while the slow real modes shrink with V
+   (3e-4 1/s there): measured, zeros left by rules 1-2 come out at <= 2e-17 x max |lambda|
+   (Y32 bogie, Messouci coach), the coach's slowest modes at 1.6e-10 x max |lambda| at
+   0.05 m/s (about 6e-12 at 0.01 m/s, the ratio going as V^2): ``NEUTRAL_REL`` = 1e-12 lies
+   between.  (At 1e-9 the neutral band swallowed the coach's unstable real eigenvalue,
+   +9e-4 1/s at 0.1 m/s, and made a spurious stable strip at the grid's lowest speeds.)
 
 A speed is **unstable** when at least one eigenvalue has Re lambda > tau, else stable.
 Its *spectral abscissa* is the largest Re lambda of the remaining eigenvalues, a neutral one
@@ -58,12 +65,13 @@ Between two grid speeds whose stability differs, the boundary is refined by Bren
 exactly when the speed is unstable; the result lies within ``xtol + rtol |V|`` (defaults
 ``SPEED_XTOL`` = 1e-4 m/s and ``SPEED_RTOL`` = 1e-6) of the speed where s changes sign,
 which is where the crossing eigenvalue's real part is tau, not 0: a shift of
-tau / (d Re lambda / dV), negligible beside the tolerance (tau ~ 1e-7 1/s on the wheelset
-of ``scenarios/wheelset_wickens.toml``).  A crossing's *kind* is that of the
-eigenvalue with the largest real part just on its unstable side (at the refined speed
-moved by twice the tolerance): **static** for a real eigenvalue (|Im lambda| <= tau),
-else **oscillatory** with its frequency [Hz].  Two crossings between the same two grid
-speeds (stable - unstable - stable) are not seen: the speed grid decides the resolution.
+tau / (d Re lambda / dV), negligible beside the tolerance (tau ~ 3e-10 1/s on the wheelset
+of ``scenarios/wheelset_wickens.toml``, 2e-6 1/s on the Messouci coach at 0.05 m/s).  A
+crossing's *kind* is that of the eigenvalue with the largest real part just on its
+unstable side (at the refined speed moved by twice the tolerance): **static** for a real
+eigenvalue (|Im lambda| <= tau), else **oscillatory** with its frequency [Hz].  Two
+crossings between the same two grid speeds (stable - unstable - stable) are not seen: the
+speed grid decides the resolution.
 
 Per value, as Messouci distinguishes them (``railcosim.analysis.papers.messouci
 .critical_speeds``): the **first critical speed** is the lowest speed at which an
@@ -104,7 +112,7 @@ from .monolithic import Assembly, model_class
 #: [1] a Jacobian column below this x max |J_ij| is a structural zero (rule 1), a singular
 #: value below this x the 2-norm a null direction (rule 2)
 ZERO_COLUMN_REL = 1e-12
-NEUTRAL_REL = 1e-9  #: [1] |Re lambda| below this x max |lambda| is neutral
+NEUTRAL_REL = 1e-12  #: [1] |Re lambda| below this x max |lambda| is neutral (rule 3)
 SPEED_XTOL = 1e-4  #: [m/s] absolute tolerance of a refined crossing
 SPEED_RTOL = 1e-6  #: [1] relative tolerance of a refined crossing
 LOG_RATIO = 100.0  #: [1] a grid a:b:n with a > 0 and b / a >= this is log-spaced by default

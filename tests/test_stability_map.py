@@ -120,6 +120,10 @@ def test_structural_zeros_are_removed_and_near_zeros_are_neutral():
     u = sm.spectrum(unstable)
     assert not u.stable and u.n_unstable == 2 and u.sign_function > 0.0
     assert u.abscissa == pytest.approx(1e-3)
+    # a slow unstable real mode beside a stiff one (the Messouci coach at 0.1 m/s: +9e-4
+    # 1/s beside 9e5 1/s) is not swallowed by the neutral band
+    stiff = np.diag([-9e5, 9e-4, -1e-4])
+    assert sm.spectrum(stiff).n_unstable == 1
     # without the rules: four zero eigenvalues (s, u and the spin chain)
     assert np.sum(np.abs(np.linalg.eigvals(jac)) < 1e-6) == 4
 

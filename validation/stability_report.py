@@ -629,8 +629,8 @@ def _map_cost(m) -> str:
               if m.failures else "; no value failed")
     return (f"{len(m.values)} values x {len(m.speeds)} speeds ({m.speeds[0]:g}-"
             f"{m.speeds[-1]:g} m/s), {evals} Jacobians in all with the refinements (each "
-            f"crossing to {m.xtol_m_s:g} m/s + {m.rtol:g} V), {m.wall_s:.0f} s on "
-            f"{MAP_WORKERS} Dask workers{failed}")
+            f"crossing to {m.xtol_m_s:g} m/s + {m.rtol:g} V) on {MAP_WORKERS} Dask "
+            f"workers{failed}")
 
 
 def _map_table(m, label: str, fmt: str) -> list[str]:
