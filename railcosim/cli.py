@@ -438,6 +438,11 @@ def _stability_map(args, scenario, speeds) -> int:
               f"{c['second_critical_speed_m_s']:12.3f}  {kinds}")
     for f in result.failures:
         print(f"{f['value']:24.6g} failed: {' '.join(f['error'].split())}")
+    removed = sorted({n for c in result.columns for n in c["removed_states"]})
+    null = max((k for c in result.columns for k in c["n_null_directions"]), default=0)
+    neutral = max((k for c in result.columns for k in c["n_neutral"]), default=0)
+    print(f"structural zeros removed: {', '.join(removed) or 'none'}; null directions "
+          f"deflated: up to {null}; neutral eigenvalues: up to {neutral}")
     for path in files:
         print(f"wrote {path}")
     return 1 if result.failures else 0
