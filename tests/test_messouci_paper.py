@@ -103,18 +103,30 @@ def test_free_wheels_without_antiyaw_unstable_everywhere():
                for v in (0.1, 5.0, 50.0, 150.0))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "measured: K0_bar = 3.6 MN/m, K_x = 10 MN/m, C_phi = 0 is unstable "
-    "at every speed of 0.02-400 m/s, no crossing; a real eigenvalue, the whole vehicle "
-    "drifting laterally, at +0.0384, +0.228, +0.714 1/s at 5, 30, 100 m/s (about 0.0077 V).  "
-    "Reading R1 decides it: with k_g(1,1)'s gamma0/r0 as printed the vehicle is stable up to "
-    "176 m/s here but then free wheels without anti-yaw restraint are stable up to 363 m/s, "
-    "against section 5.1's statement (test above).  The half vehicle (model='half') is "
-    "unstable too: +0.0097, +0.058, +0.188 1/s.  Not tuned."))
-def test_free_wheels_with_antiyaw_and_kx10_stable():
+def _free_wheels_kx10(conicity: float) -> ms.CriticalSpeeds:
+    return ms.critical_speeds(replace(P, c_phi=0.0, primary_kx=10e6, conicity=conicity), SPEEDS)
+
+
+def test_free_wheels_with_antiyaw_and_kx10_stable_fig9():
     """K0_bar = 3.6 MN/m, K_x = 10 MN/m: "the vehicle is stable even when C_phi falls to zero"
-    (section 5.2.1, Figs 9-10): a stable speed range exists at C_phi = 0."""
-    r = ms.critical_speeds(replace(P, c_phi=0.0, primary_kx=10e6), SPEEDS)
+    (section 5.2.1): at Fig. 9's gamma_e = 0.1 a stable speed range exists at C_phi = 0
+    (measured: stable from below 0.02 m/s to 107 m/s)."""
+    r = _free_wheels_kx10(0.1)
+    assert r.stable_at_start and 50.0 < r.second < np.inf
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "measured: at Fig. 10's gamma_e = 0.2, K0_bar = 3.6 MN/m, K_x = 10 MN/m, C_phi = 0 is "
+    "unstable at every speed of 0.02-400 m/s, no crossing; a real eigenvalue, the whole "
+    "vehicle drifting laterally, at +0.0384, +0.228, +0.714 1/s at 5, 30, 100 m/s (about "
+    "0.0077 V); stable only below gamma_e = 0.143 (docs/messouci.md derives the spin-creep "
+    "loop of eq 35 behind it).  Reading R1 decides it: with k_g(1,1)'s gamma0/r0 as printed "
+    "the vehicle is stable up to 176 m/s here but then free wheels without anti-yaw "
+    "restraint are stable up to 363 m/s, against section 5.1's statement (test above).  "
+    "The half vehicle (model='half') is unstable too.  Not tuned."))
+def test_free_wheels_with_antiyaw_and_kx10_stable_fig10():
+    """As above at Fig. 10's gamma_e = 0.2."""
+    r = _free_wheels_kx10(0.2)
     assert r.crossings and r.second > (r.first if r.first == r.first else SPEEDS[0])
 
 
@@ -134,7 +146,7 @@ def test_fig2_trend_vc_falls_with_conicity():
     assert np.all(np.isfinite(m.second)) and np.all(np.diff(m.second) < 0.0)
 
 
-FIG5 = replace(P, primary_kx=ms.FIG5_KX, antiyaw_stiffness=0.0)   # K0_bar = 0: R17's note
+FIG5 = replace(P, primary_kx=ms.FIG5_KX, antiyaw_stiffness=0.0)   # K0_bar = 0: reading R21
 FIG5_SPEEDS = np.geomspace(60.0, 400.0, 20)
 
 

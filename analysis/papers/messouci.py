@@ -132,6 +132,12 @@ READINGS = (
     "of inertia and s0 go with it; the anti-yaw torque then acts on alpha_k as eq 1 writes "
     "it).  The text gives no more of it ('the development of calculations that we do not "
     "reproduce'); model='half' everywhere, 'full' the default.",
+    "R21 K0_bar of Figs 2-5 is not printed.  Section 5.1 (Figs 2-5) studies the primary "
+    "suspension and concludes 'the vehicle is inherently unstable for C_phi equal to zero', "
+    "which section 5.2.1 contrasts with the anti-yaw restraint ('a vehicle with free wheels "
+    "inherently unstable becomes seemingly stable through stiffness'): Figs 4-5 are read "
+    "with K0_bar = 0 (tests, docs/messouci.md), the table's 3.6 MN/m beside them; "
+    "MESSOUCI_VEHICLE and the scenarios messouci_fig4/5.toml keep the table's value.",
 )
 
 
@@ -142,9 +148,11 @@ class MessouciVehicle:
     SI units as each comment says.  The paper calls K_x, K_y, C_x, C_y and C_phi
     "variable"; the defaults are those of Fig. 4 (K_x = 5 MN/m, text of Fig. 4; K_y =
     7.85 MN/m, the value the text recommends with it; C_x = C_y = 0, R17) and C_phi =
-    0.5 MN m s/rad (Figs 2 and 6).  Fig. 5 is K_x = 39 MN/m; Figs 9-10's remark K_x =
-    10 MN/m.  ``gravity_factor`` multiplies the wheelsets' gravitational stiffnesses
-    (Messouci, section 6: "overvaluation of the gravitational rigidity by 10 times").
+    0.5 MN m s/rad (Figs 2 and 6); K0_bar is the table's 3.6 MN/m (Figs 4-5 are read with
+    K0_bar = 0, R21: ``replace(MESSOUCI_VEHICLE, antiyaw_stiffness=0.0)``).  Fig. 5 is
+    K_x = 39 MN/m; Figs 9-10's remark K_x = 10 MN/m.  ``gravity_factor`` multiplies the
+    wheelsets' gravitational stiffnesses (Messouci, section 6: "overvaluation of the
+    gravitational rigidity by 10 times").
     """
 
     body_mass: float = 43200.0                 #: M_bar [kg]
