@@ -668,8 +668,12 @@ def conicity_map_section(cm: dict) -> list[str]:
         f"{MAP_CONICITY[0]:g}:{MAP_CONICITY[1]:g}:{MAP_CONICITY[2]} --speeds "
         f"{MAP_SPEEDS[0]:g}:{MAP_SPEEDS[-1]:g}:{MAP_SPEEDS[1] - MAP_SPEEDS[0]:g}` on the "
         "same contact (`analysis/stability_map.py`): unlike the table above it counts every "
-        "eigenvalue (not only the oscillatory modes above 1 Hz) and finds every boundary "
-        f"along speed; {_map_cost(m)}.",
+        "eigenvalue (not only the oscillatory modes above 1 Hz; states nothing depends on "
+        "and free motions such as a common wheel spin removed exactly, eigenvalues within "
+        f"{sm.NEUTRAL_REL:g} of the spectrum's scale of the imaginary axis neutral) and finds "
+        "every boundary along speed, with Messouci's names: the first critical speed is "
+        "where an unstable start becomes stable (none when stable at the lowest speed), "
+        f"the second the first loss of stability above it; {_map_cost(m)}.",
         "",
         *_map_table(m, "conicity [1]", ".3g"),
         "",
