@@ -67,6 +67,8 @@ from scipy import linalg, optimize
 
 from railcosim.fmus.common.contact import LinearisedFlangedProfile, messouci_roll_coefficient
 
+from ..stability_map import first_and_second
+
 #: Every reading of the printed equations this module makes (Messouci, eqs 1-39).
 READINGS = (
     "R1 eq 35 k_g(1,1): the spin term -2 C23 chi (gamma0/r0)(gamma0/r0 - 1/(gamma0 R)) is read "
@@ -643,17 +645,8 @@ def critical_speeds(p: MessouciVehicle = MESSOUCI_VEHICLE,
         crossings.append(Crossing(float(v), "unstable" if a_hi >= 0.0 else "stable",
                                   _frequency_at(p, side, model)))
     stable0 = bool(values[0] < 0.0)
-    first = math.nan
-    start = grid[0]
-    if not stable0:
-        gained = [c for c in crossings if c.becomes == "stable"]
-        if gained:
-            first = gained[0].speed
-            start = first
-        else:
-            return CriticalSpeeds(tuple(crossings), stable0, math.nan, math.nan)
-    lost = [c for c in crossings if c.becomes == "unstable" and c.speed > start]
-    second = lost[0].speed if lost else math.inf
+    first, second = first_and_second([{"speed_m_s": c.speed, "becomes": c.becomes}
+                                      for c in crossings], stable0)
     return CriticalSpeeds(tuple(crossings), stable0, first, second)
 
 
