@@ -32,14 +32,18 @@ eigenvalue.  Three rules, applied in this order to each Jacobian J:
    matrix is first balanced (T^-1 A T, T diagonal, LAPACK's gebal through
    ``scipy.linalg.matrix_balance``: the same eigenvalues, rows and columns of comparable
    norms, so that a slow mode's singular value is not dwarfed by the stiff contact's
-   10^6 1/s), then its right null space N (singular values <= ``ZERO_COLUMN_REL`` x its
+   10^6 1/s), then its right null space N (singular values <= ``NULL_REL`` x its
    2-norm) is removed by the orthogonal compression P^T A P onto its complement P (in
    the basis [N P], A is [[0, *], [0, P^T A P]]: block-triangular again, the spectrum
    exact), repeated until none is left, so that a whole Jordan chain of a free motion
    goes (its null vector first, then the vector that A maps onto it).  Reported as a
    number of directions.  Measured on the balanced matrices: structural null directions
-   at 1e-17 to 1e-20 of the norm, the slowest real modes of the Messouci coach near their
-   crossing at 2e-8 (at |lambda| = 5e-3 1/s): the limit 1e-12 lies between.
+   at 1.4e-17 to 7e-20 of the norm (the Y32's common wheel spin at 5-90 m/s, the Messouci
+   coach's train speed), the slow real modes of the coach (its lateral drift, the
+   paper's static instability, growing as V) down to 2.0e-14 at 0.02 m/s, the ratio going
+   as V^2: ``NULL_REL`` = 1e-15 lies between, down to about 0.01 m/s.  (At 1e-12 the
+   deflation took the coach's unstable drift modes themselves below 0.03 m/s, a
+   spurious stable strip at the lowest speeds.)
 3. **Neutral eigenvalues.**  Of the remaining eigenvalues, those with
    |Re lambda| <= tau = ``NEUTRAL_REL`` x max |lambda| (tau relative to the spectrum's
    scale, which the finite-difference Jacobian's rounding follows) are *neutral*: a zero
@@ -109,9 +113,11 @@ from railcosim.master.scenario import Scenario
 
 from .monolithic import Assembly, model_class
 
-#: [1] a Jacobian column below this x max |J_ij| is a structural zero (rule 1), a singular
-#: value below this x the 2-norm a null direction (rule 2)
+#: [1] a Jacobian column below this x max |J_ij| is a structural zero (rule 1)
 ZERO_COLUMN_REL = 1e-12
+#: [1] a singular value of the balanced matrix below this x its 2-norm is a null direction
+#: (rule 2)
+NULL_REL = 1e-15
 NEUTRAL_REL = 1e-12  #: [1] |Re lambda| below this x max |lambda| is neutral (rule 3)
 SPEED_XTOL = 1e-4  #: [m/s] absolute tolerance of a refined crossing
 SPEED_RTOL = 1e-6  #: [1] relative tolerance of a refined crossing
@@ -208,7 +214,7 @@ def null_deflation(a: np.ndarray, limit: float) -> tuple[np.ndarray, int]:
 
 
 def spectrum(jac: np.ndarray, zero_rel: float = ZERO_COLUMN_REL,
-             neutral_rel: float = NEUTRAL_REL) -> Spectrum:
+             neutral_rel: float = NEUTRAL_REL, null_rel: float = NULL_REL) -> Spectrum:
     """The eigenvalues of ``jac`` without its structural zeros, and the neutral tolerance
     tau (module docstring, rules 1 to 3)."""
     jac = np.asarray(jac, dtype=float)
@@ -218,7 +224,7 @@ def spectrum(jac: np.ndarray, zero_rel: float = ZERO_COLUMN_REL,
         from scipy.linalg import matrix_balance
 
         reduced, _ = matrix_balance(reduced, permute=False)   # T^-1 A T, T diagonal
-    limit = zero_rel * (float(np.linalg.norm(reduced, 2)) if reduced.size else 0.0)
+    limit = null_rel * (float(np.linalg.norm(reduced, 2)) if reduced.size else 0.0)
     reduced, k = null_deflation(reduced, limit)
     lam = np.linalg.eigvals(reduced) if reduced.size else np.zeros(0, dtype=complex)
     tau = neutral_rel * float(np.max(np.abs(lam))) if lam.size else 0.0
@@ -522,7 +528,8 @@ def write(m: StabilityMap, out_dir: Path, plots: bool = True) -> list[Path]:
                                   c["frequency_Hz"]):
                 w.writerow([f"{c['value']:.9g}", f"{v:.9g}", f"{a:.9g}", n, f"{f:.9g}"])
     summary = asdict(m)
-    summary["rules"] = {"zero_column_rel": ZERO_COLUMN_REL, "neutral_rel": NEUTRAL_REL,
+    summary["rules"] = {"zero_column_rel": ZERO_COLUMN_REL, "null_rel": NULL_REL,
+                        "neutral_rel": NEUTRAL_REL,
                         "crossing_tolerance": "|V - V*| <= xtol_m_s + rtol |V*|"}
     files[1].write_text(json.dumps(_clean(summary), indent=1) + "\n")
     if plots:

@@ -108,12 +108,18 @@ def test_structural_zeros_are_removed_and_near_zeros_are_neutral():
     assert s.sign_function < 0.0
     assert s.frequency == pytest.approx(np.sqrt(399.0) / (2 * np.pi))
     # the finite-difference Jacobian's rounding: 1e-13 damping of the pair is still neutral,
-    # and a 1e-11 perturbation of the spin chain (eigenvalues +-3e-6 without rule 2) too
+    # and a 1e-13 perturbation of the spin chain (2e-15 of its entry, eigenvalues +-2e-7
+    # without rule 2; the structural nulls of real finite-difference Jacobians measured at
+    # <= 1.4e-17 of the norm) too ...
     noisy = jac.copy()
     noisy[9, 9] = 1e-13
-    noisy[6, 4] += 1e-11
-    assert np.max(np.linalg.eigvals(noisy).real) > 1e-6 > sm.spectrum(noisy).tolerance
+    noisy[6, 4] += 1e-13
+    assert np.max(np.linalg.eigvals(noisy).real) > 1e-7 > sm.spectrum(noisy).tolerance
     assert sm.spectrum(noisy).stable
+    # ... while a 1e-11 one (2e-13 of the entry, above NULL_REL) is a slow mode and counts:
+    # the Messouci coach's physical drift modes sit at 2e-14 of the norm at 0.02 m/s
+    noisy[6, 4] += 1e-11
+    assert sm.spectrum(noisy).null_directions == 0 and not sm.spectrum(noisy).stable
     # ... but a real part above tau is unstable, and counts
     unstable = jac.copy()
     unstable[9, 9] = 2e-3
@@ -202,3 +208,23 @@ def test_dask_workers_give_the_in_process_map():
     assert not dask.failures
     for a, b in zip(here.columns, dask.columns):
         assert a["crossings"] == b["crossings"] and a["n_unstable"] == b["n_unstable"]
+
+
+def test_slow_drift_modes_of_the_coach_are_not_null_directions():
+    """Messouci's coach (K_x = 39 MN/m per axle box, gamma_e 0.1, C_phi = 5 kN m s/rad,
+    K0_bar = 0) at 0.02 m/s: its two lateral drift modes are real, positive and slow (the
+    paper's static instability, +2.3e-5 and +6.3e-5 1/s, singular values down to 2e-14 of
+    the balanced matrix's norm): they stay in the spectrum (rule 2 takes only what is below
+    NULL_REL), so the speed is unstable, as the paper's equations have it."""
+    from dataclasses import replace
+
+    from railcosim.analysis.papers import messouci as ms
+    from railcosim.analysis.papers import messouci_assembled as ma
+
+    p = replace(ms.MESSOUCI_VEHICLE, conicity=0.1, c_phi=5e3, primary_kx=ms.FIG5_KX,
+                antiyaw_stiffness=0.0)
+    s, _ = sm.assembled_spectrum(ma.scenario(p), {"body": {"initial.speed": 0.02}})
+    real = np.sort(s.eigenvalues[s.eigenvalues.imag == 0.0].real)[::-1]
+    assert s.null_directions == 0 and s.n_unstable == 2
+    assert real[:2] == pytest.approx([6.28e-5, 2.31e-5], rel=0.05)
+    assert not ms.critical_speeds(p, [0.015, 0.025]).stable_at_start
