@@ -217,3 +217,24 @@ def test_parameter_errors_name_the_field():
 def test_stability_map_rejects_unknown_parameter():
     with pytest.raises(ValueError, match="'c_psi'"):
         ms.stability_map(P, "c_psi", [1.0], SPEEDS)
+
+
+def test_spin_reference_inertia_reading_r22():
+    """Reading R22: the inertia of the spin coordinates' moving reference, I_w s (e0 alpha''/r0
+    + V gamma_e y'/r0^2), which eqs 15-19 leave out.  Off by default (the paper as printed);
+    on, it hardly moves the nearly solid axle (C_phi = 0.5 MN m s/rad: within 0.1 %) and
+    raises Fig. 9's free-wheel second critical speed by more than half (measured 107 ->
+    173 m/s, our FMU models 172: docs/messouci.md)."""
+    assert not P.spin_reference_inertia
+    grid = np.geomspace(20.0, 400.0, 30)
+    solid = [ms.critical_speeds(replace(P, spin_reference_inertia=r), grid).second
+             for r in (False, True)]
+    assert solid[1] == pytest.approx(solid[0], rel=1e-3)
+    free = replace(P, c_phi=0.0, primary_kx=10e6, conicity=0.1)
+    printed, r22 = (ms.critical_speeds(replace(free, spin_reference_inertia=r), grid).second
+                    for r in (False, True))
+    assert r22 > 1.5 * printed
+    m = ms.matrices(replace(free, spin_reference_inertia=True), 50.0)[0]
+    spin = ms.SPINS[0]
+    assert m[spin, spin - 1] == pytest.approx(-0.5 * P.wheelset_mass * P.wheelset_rho_y ** 2
+                                              * P.half_gauge / P.rolling_radius)

@@ -160,3 +160,20 @@ def test_paper_data_map_onto_the_scenario(fig4):
             assert held[name] == pytest.approx(value, rel=1e-6), (comp, name)
     with pytest.raises(Exception, match="gravity_factor = 10.0"):
         ma.overrides(replace(P, gravity_factor=10.0))
+
+
+def test_free_wheels_match_the_papers_equations_with_their_spin_inertia():
+    """Fig. 9's free wheels (C_phi = 0, K0_bar = 3.6 MN/m, K_x = 10 MN/m, gamma_e 0.1): our
+    assembled models lose stability within 3 % of the paper's equations with reading R22's
+    spin inertia (measured 172.3 against 173.2 m/s), 60 % above the equations as printed
+    (107 m/s): the term the printed eqs 15-19 leave out is what separates the models."""
+    from railcosim.analysis.papers import messouci_assembled as ma
+
+    p = replace(P, c_phi=0.0, primary_kx=10e6, conicity=0.1)
+    ours = ma.critical_speeds(p, [20.0, 60.0, 100.0, 140.0, 180.0, 220.0])
+    grid = np.geomspace(20.0, 300.0, 40)
+    r22 = ms.critical_speeds(replace(p, spin_reference_inertia=True), grid).second
+    printed = ms.critical_speeds(p, grid).second
+    assert ours["stable_at_lowest"]
+    assert ours["second_critical_speed_m_s"] == pytest.approx(r22, rel=0.03)
+    assert ours["second_critical_speed_m_s"] > 1.4 * printed

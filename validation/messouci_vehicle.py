@@ -104,25 +104,39 @@ def compute(workers: int | None = None, cosim_dir: Path | None = None,
     failed = {str(k): f"{type(v).__name__}: {v}" for k, v in done.items()
               if isinstance(v, Exception)}
     cases = []
-    for k, (label, p) in enumerate(CASES):
+    for k, (label, _p) in enumerate(CASES):
         r = done[("case", k)]
-        paper = _paper(p)
-        cases.append({"label": label, "paper_first_m_s": paper.first,
-                      "paper_second_m_s": paper.second,
-                      "paper_stable_at_lowest": paper.stable_at_start,
-                      "ours": None if isinstance(r, Exception) else _slim(r)})
+        cases.append({"label": label,
+                       "ours": None if isinstance(r, Exception) else _slim(r)})
     terms = []
-    for i, (label, p, which) in enumerate(TERM_VEHICLES):
-        paper = _paper(p)
+    for i, (label, _p, which) in enumerate(TERM_VEHICLES):
         rows = [{"terms": t, "ours": None if isinstance(done[("terms", i, j)], Exception)
                  else _slim(done[("terms", i, j)])} for j, (t, _) in enumerate(TERMS)]
-        terms.append({"label": label, "which": which,
-                      "paper_m_s": paper.first if which == "first" else paper.second,
-                      "rows": rows})
+        terms.append({"label": label, "which": which, "rows": rows})
     cosim = [done[("cosim", c)] for c, _ in COSIM if ("cosim", c) in done
              and not isinstance(done[("cosim", c)], Exception)]
     return {"cases": cases, "terms": terms, "cosim": cosim, "failures": failed,
-            "speeds_m_s": list(SPEEDS), "wall_s": time.perf_counter() - t0}
+            "states": state_count(), "speeds_m_s": list(SPEEDS),
+            "wall_s": time.perf_counter() - t0}
+
+
+#: Position coordinates of Messouci's lateral group (section 4.3) by their name's ending.
+LATERAL = (".y", ".roll", ".yaw", ".spin")
+
+
+def state_count() -> dict:
+    """The assembled vehicle's states: all, positions, and the positions of the lateral group
+    (y, roll, yaw of every body and the wheel spins) against the others (x, z, pitch, the
+    train's travel), by name."""
+    from railcosim.analysis.monolithic import Assembly
+
+    asm = Assembly.from_scenario(ma.scenario(P))
+    pos = [f"{n}.{m.state_specs[i].name}" for n, m in zip(asm.names, asm.models)
+           for i in m.states_of_kind("position", "spin", "travel")]
+    lateral = [q for q in pos if q.endswith(LATERAL)]
+    return {"states": int(asm.n_states), "positions": len(pos), "lateral": len(lateral),
+            "wheelset_roll": sum(q.endswith("wheelset.roll") for q in lateral),
+            "others": sorted({q.rsplit(".", 1)[-1] for q in pos if q not in lateral})}
 
 
 def _slim(r: dict) -> dict:
@@ -146,6 +160,18 @@ def _stable_range(first, second, stable_at_lowest) -> bool:
     return bool(stable_at_lowest) or (isinstance(first, float) and math.isfinite(first))
 
 
+def paper_columns(p) -> dict:
+    """The paper's equations as printed and with reading R22 for the vehicle ``p``: first
+    and second critical speeds [m/s], stable at the grid's lowest speed (computed when the
+    report is written: the saved assembled results hold only ours)."""
+    out = {}
+    for key, q in (("paper", p), ("r22", replace(p, spin_reference_inertia=True))):
+        r = _paper(q)
+        out.update({f"{key}_first_m_s": r.first, f"{key}_second_m_s": r.second,
+                    f"{key}_stable_at_lowest": r.stable_at_start})
+    return out
+
+
 def _diff(ours, paper) -> str:
     if all(isinstance(x, float) and math.isfinite(x) for x in (ours, paper)) and paper:
         return f"{100 * (ours / paper - 1):+.1f} %"
@@ -154,6 +180,17 @@ def _diff(ours, paper) -> str:
 
 def _ours(c, key):
     return math.nan if c["ours"] is None else c["ours"][key]
+
+
+def _states_text(n: dict | None) -> str:
+    if not n:
+        return ""
+    return (f"The assembled vehicle has {n['states']} states, {n['positions']} of them "
+            f"positions: {n['lateral']} in Messouci's lateral group (the y, roll and yaw of "
+            "the body, the frames and the wheelsets, and the eight wheel spins: the paper's "
+            f"25 and the {n['wheelset_roll']} wheelset rolls, which its eq 2 makes "
+            f"kinematic), the others ({', '.join(n['others'])}) in the vertical and "
+            "longitudinal group that the paper decouples (eq 28), here solved with it. ")
 
 
 def markdown(res: dict) -> str:
@@ -167,17 +204,29 @@ def markdown(res: dict) -> str:
            "counted (`railcosim stability --map`'s rules, `analysis/stability_map.py`). "
            f"Our speed grid: {SPEEDS[0]:g}-{SPEEDS[-1]:g} m/s ({len(SPEEDS)} speeds, the car "
            "body's limit 300 m/s), each crossing refined to 1e-4 m/s; the paper's: 80 "
-           f"geometric speeds {PAPER_SPEEDS[0]:g}-{PAPER_SPEEDS[-1]:g} m/s. Our model has "
-           "what the paper's lateral group leaves out: the wheelsets' vertical and roll on "
+           f"geometric speeds {PAPER_SPEEDS[0]:g}-{PAPER_SPEEDS[-1]:g} m/s. "
+           + _states_text(res.get("states") or state_count()) +
+           "Our model has what the paper's lateral group leaves out: the wheelsets' vertical "
+           "and roll on "
            "their Hertz contacts (the paper: kinematic, eqs 2-3), the longitudinal group "
            "(frames and wheelsets along the track, the train's speed), the body's vertical "
            "and pitch; the contact is the linearised geometry of eqs 2-4 with Kalker's "
            "f11, f22, f23 and the spin moment f33 on its Hertz ellipse, plus our 3-D "
            "creepage terms (table below). Computed in "
            f"{res['wall_s']:.0f} s on the machine's Dask workers.", "",
-           "| case | paper's equations: first / second [m/s] | ours: first / second [m/s] "
-           "| second: ours vs paper |", "|---|---|---|---|"]
+           "The third column adds to the paper's equations the inertia of the spin "
+           "coordinates' moving reference (reading R22 of `analysis/papers/messouci.py`: "
+           "phi is measured against a wheel rolling without slipping at the present "
+           "yaw rate and rolling radius, so the wheel's own equation carries I_w s (e0 "
+           "alpha''/r0 + V gamma_e y'/r0^2), which eqs 15-19 leave out; our spin "
+           "coordinate is absolute and has them): where the wheels are free (Fig. 3's "
+           "trailing wheelsets, Fig. 9) it is the term that separates the two models.", "",
+           "| case | paper's equations: first / second [m/s] | with R22's spin inertia "
+           "| ours: first / second [m/s] | second: ours vs paper | ours vs with R22 |",
+           "|---|---|---|---|---|---|"]
+    labels = {label: p for label, p in CASES}
     for c in res["cases"]:
+        c = {**c, **paper_columns(labels[c["label"]])}
         of, os_ = _ours(c, "first_critical_speed_m_s"), _ours(c, "second_critical_speed_m_s")
         if c["ours"] is None:
             ours = "failed"
@@ -185,12 +234,15 @@ def markdown(res: dict) -> str:
             ours = "unstable at every speed"
         else:
             ours = f"{_v(of)} / {_v(os_)}"
-        pf, ps = c["paper_first_m_s"], c["paper_second_m_s"]
-        paper = (f"{_v(pf, PAPER_SPEEDS[0], PAPER_SPEEDS[-1])} / "
-                 f"{_v(ps, PAPER_SPEEDS[0], PAPER_SPEEDS[-1])}"
-                 if _stable_range(pf, ps, c["paper_stable_at_lowest"])
-                 else "unstable at every speed")
-        out.append(f"| {c['label']} | {paper} | {ours} | {_diff(os_, ps)} |")
+        cells = []
+        for key in ("paper", "r22"):
+            pf, ps = c[f"{key}_first_m_s"], c[f"{key}_second_m_s"]
+            cells.append(f"{_v(pf, PAPER_SPEEDS[0], PAPER_SPEEDS[-1])} / "
+                         f"{_v(ps, PAPER_SPEEDS[0], PAPER_SPEEDS[-1])}"
+                         if _stable_range(pf, ps, c[f"{key}_stable_at_lowest"])
+                         else "unstable at every speed")
+        out.append(f"| {c['label']} | {cells[0]} | {cells[1]} | {ours} | "
+                   f"{_diff(os_, c['paper_second_m_s'])} | {_diff(os_, c['r22_second_m_s'])} |")
     out += ["", "'< v': stable already at the grid's lowest speed v (the first critical "
             "speed lies below it); '> v': stable to the grid's end.", ""]
     out += ["### Our contact terms, one by one", "",
@@ -201,7 +253,11 @@ def markdown(res: dict) -> str:
             "on the tilted contact plane and transfers load between the wheels under the "
             "lateral force. Each row switches them on the assembled vehicle, the paper's "
             "equations beside:", ""]
+    term_vehicles = {label: (p, which) for label, p, which in TERM_VEHICLES}
     for t in res["terms"]:
+        p, which = term_vehicles[t["label"]]
+        paper = _paper(p)
+        t = {**t, "paper_m_s": paper.first if which == "first" else paper.second}
         out += [f"**{t['label']}** (paper's equations: "
                 f"{_v(t['paper_m_s'], PAPER_SPEEDS[0], PAPER_SPEEDS[-1])} m/s)", "",
                 "| our contact terms | ours [m/s] | vs the first row | vs the paper's "

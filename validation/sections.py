@@ -21,7 +21,7 @@ ours, with the difference and, where we disagree, why.
 """
 
 #: Sections in the order they appear.
-ORDER = ("seed001", "seed000", "seed000_curving", "seed003")
+ORDER = ("seed001", "seed000", "seed000_curving", "seed002", "seed003")
 
 
 def _pattern(key: str) -> re.Pattern:

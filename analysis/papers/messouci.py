@@ -140,7 +140,15 @@ READINGS = (
     "inherently unstable becomes seemingly stable through stiffness'): Figs 4-5 are read "
     "with K0_bar = 0 (tests, docs/messouci.md), the table's 3.6 MN/m beside them; "
     "MESSOUCI_VEHICLE and the scenarios messouci_fig4/5.toml keep the table's value.",
-)
+
+    "R22 phi_kij is the wheel's rotation over that of an imaginary wheel rolling without "
+    "slipping (table), Omega = Omega* + phi' with Omega* = (V - s e0 alpha')/(r0 + s gamma_e "
+    "y) (s = +1 left, -1 right), but eqs 15-19 give the wheel only (1/2) m rho_y^2 on phi: "
+    "the wheel's own equation then lacks I_w Omega*' = -I_w s (e0 alpha''/r0 + V gamma_e "
+    "y'/r0^2).  As printed by default; spin_reference_inertia = True adds the two terms "
+    "(our FMU models have them: their spin coordinate is absolute).  They matter when a "
+    "wheel is free (C_phi small): Fig. 9's free wheels 107 -> 173 m/s (ours 172), not for "
+    "the solid axle (docs/messouci.md).",)
 
 
 @dataclass(frozen=True)
@@ -208,6 +216,9 @@ class MessouciVehicle:
     bogie_rho_y: float = 1.16                  #: Q_y [m]
     bogie_rho_z: float = 1.16                  #: Q_z [m]
     gravity_factor: float = 1.0                #: multiplier of k_g's W g xi and W g eps0 gamma0 [1]
+    #: add the inertia of the spin coordinates' moving reference (reading R22): False as
+    #: the paper writes eqs 15-19
+    spin_reference_inertia: bool = False
 
     def __post_init__(self):
         # every length, mass, stiffness and damping >= 0 and finite; those that divide > 0
@@ -218,7 +229,7 @@ class MessouciVehicle:
         signed = {"body_product_xz", "body_cg_height", "bogie_cg_height", "body_cg_offset"}
         for f in fields(self):
             value = getattr(self, f.name)
-            if value is None and f.name == "c_phi_trailing":
+            if (value is None and f.name == "c_phi_trailing") or f.name == "spin_reference_inertia":
                 continue
             low = 0.0 if f.name not in signed else -math.inf
             ok = math.isfinite(value) and (value > low if f.name in positive else value >= low)
@@ -545,6 +556,7 @@ def matrices(p: MessouciVehicle, speed: float, model: str = "full"
     c = contact(p)
     gam = messouci_roll_coefficient(p.contact_angle, p.half_gauge, p.rolling_radius)
     gyro = v / p.rolling_radius * p.wheelset_mass * p.wheelset_rho_y ** 2 * gam    # eq 19 (R13)
+    spin = 0.5 * p.wheelset_mass * p.wheelset_rho_y ** 2        # one wheel's spin inertia
     for k, i in _wheelsets(nb):
         w = _wheelset(k, i, nb)
         kw, dw = wheel_matrices(c, p.wheelset_c_phi(i), v)
@@ -552,6 +564,11 @@ def matrices(p: MessouciVehicle, speed: float, model: str = "full"
         d_mat[w, w] -= dw
         d_mat[w.start, w.start + 1] -= gyro
         d_mat[w.start + 1, w.start] += gyro
+        if p.spin_reference_inertia:                                        # reading R22
+            y, alpha = w.start, w.start + 1
+            for f, side in ((w.start + 2, 1.0), (w.start + 3, -1.0)):
+                m[f, alpha] -= side * spin * p.half_gauge / p.rolling_radius
+                d_mat[f, y] -= side * spin * v * p.conicity / p.rolling_radius ** 2
     return _reduce(model, m, d_mat, k_mat)
 
 
