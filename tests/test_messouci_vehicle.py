@@ -177,3 +177,54 @@ def test_free_wheels_match_the_papers_equations_with_their_spin_inertia():
     assert ours["stable_at_lowest"]
     assert ours["second_critical_speed_m_s"] == pytest.approx(r22, rel=0.03)
     assert ours["second_critical_speed_m_s"] > 1.4 * printed
+
+
+FIG5_C_PHI = (3e3, 5e3, 1.2e4)    # N m s/rad: a coarse grid around the stated point
+FIG5_CONICITIES = (0.1, 0.2, 0.3)
+
+
+@pytest.fixture(scope="module")
+def fig5_branches():
+    """Our second critical speeds [m/s] of Fig. 5 (K_x = 39 MN/m per axle box, K0_bar = 0,
+    reading R21) on the coarse grid, {gamma_e: [per C_phi]}, and the paper's equations with
+    R22 on the same grid."""
+    from railcosim.analysis.papers import messouci_assembled as ma
+
+    base = replace(P, primary_kx=ms.FIG5_KX, antiyaw_stiffness=0.0)
+    speeds = [60.0, 100.0, 130.0, 160.0, 200.0, 260.0]
+    ours, r22 = {}, {}
+    for ge in FIG5_CONICITIES:
+        m = ma.stability_map(replace(base, conicity=ge), "c_phi", FIG5_C_PHI, speeds)
+        ours[ge] = [c["second_critical_speed_m_s"] for c in m.columns]
+        r22[ge] = [ms.critical_speeds(replace(base, conicity=ge, c_phi=c,
+                                              spin_reference_inertia=True),
+                                      np.geomspace(60.0, 300.0, 30)).second
+                   for c in FIG5_C_PHI]
+    return ours, r22
+
+
+@pytest.mark.slow
+def test_fig5_branches_on_a_coarse_grid_match_the_papers_equations(fig5_branches):
+    """The second branches of Fig. 5 near the stated common point: ours within 5 % of the
+    paper's equations with R22 at every grid point (measured 157-167 m/s at 5000 N m s/rad
+    against 162-173)."""
+    ours, r22 = fig5_branches
+    for ge in FIG5_CONICITIES:
+        np.testing.assert_allclose(ours[ge], r22[ge], rtol=0.05, err_msg=f"gamma_e {ge}")
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason=(
+    "measured on our FMU models (coarse grid C_phi 3e3 / 5e3 / 1.2e4 N m s/rad): at the "
+    "stated C_phi = 5000 the three second branches are at 157, 167, 167 m/s for gamma_e 0.1, "
+    "0.2, 0.3 (+21 to +28 % of 130 m/s); the paper's equations give 143, 151, 149 as printed "
+    "and 162, 173, 172 with R22: no common point at (5000 N m s/rad, 130 m/s) within the "
+    "+-15 % in either model (docs/messouci.md).  Not tuned."))
+def test_fig5_common_point_on_a_coarse_grid(fig5_branches):
+    """Messouci, after Fig. 5: "C_phi = .005 MN.m.s.rad-1 and Vc = 130 m.s-1 are the
+    ordinate of a common point relative to the three branches": on our models each branch
+    within +-15 % of 130 m/s at 5000 N m s/rad."""
+    ours, _ = fig5_branches
+    at = FIG5_C_PHI.index(ms.PAPER_COMMON_POINT[0])
+    np.testing.assert_allclose([ours[ge][at] for ge in FIG5_CONICITIES],
+                               ms.PAPER_COMMON_POINT[1], rtol=0.15)
