@@ -208,43 +208,196 @@ class Assembly:
 
     def inputs_outputs(self, t: float, x: np.ndarray):
         """Inputs and outputs of every model at (t, x), connections applied (and driven
-        inputs, :meth:`drive`).  As many rounds as models; a model whose inputs have not
-        changed since its last evaluation in this call is not evaluated again (the models'
-        outputs are functions of (t, x, u) alone, so the values are the same)."""
+        inputs, :meth:`drive`): every model's outputs evaluated at its settled inputs.
+
+        The models are evaluated in the order of :meth:`_plan`, from the models' declared
+        direct feed-through (``Model.output_dependencies``): an evaluation is made only when
+        it settles outputs another model needs (outputs whose inputs are all settled), and
+        each model's last evaluation is at its settled inputs.  With an algebraic loop (no
+        such order) the connections are applied in as many rounds as there are models."""
+        return self._settle(t, x, full=True)
+
+    def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
+        us, _ = self._settle(t, x, full=False)
+        derivatives = self._derivatives
+        return np.concatenate([derivatives(i, t, x[sl], u)
+                               for i, (sl, u) in enumerate(zip(self.slices, us))])
+
+    # -- the evaluation order ------------------------------------------------------------
+    def _structure_key(self) -> tuple:
+        return (tuple(map(id, self.models)), tuple(self.order), len(self.links),
+                tuple((i, tuple(k for k, _ in e)) for i, e in sorted(self.driven.items())))
+
+    def _plan(self):
+        """The evaluation order of the models' outputs, cached until a model, the order or a
+        driven input changes: ``(incoming, steps, finals)`` with ``incoming[i]`` the links
+        into model i (input indices, source model, output indices; in the order of
+        ``links``), ``steps`` the evaluations (model, mask of its inputs settled at that
+        point) that settle every output a connection reads, ``finals`` the evaluations to
+        add so that every model's last one is at settled inputs; None for an algebraic loop.
+
+        An input is settled when it is not connected (its default), when the outputs that
+        feed it are settled, or, driven, when every connected input of its model is; an
+        output when every input it depends on directly is.  Its value is then final: the
+        models' outputs are functions of (t, x, u) alone, a settled output of the inputs it
+        depends on."""
+        key = self._structure_key()
+        cached = self.__dict__.get("_plan_cache")
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        n = len(self.models)
+        incoming = [[(ia, s, ib) for d, ia, s, ib in self.links if d == i] for i in range(n)]
+        deps, needed, valid = [], [], []
+        for m in self.models:
+            n_in, n_out = len(m.input_specs), len(m.output_specs)
+            declared = m.output_dependencies()
+            if declared is None:
+                dep = np.ones((n_out, n_in), dtype=bool)
+            else:
+                dep = np.zeros((n_out, n_in), dtype=bool)
+                for o, v in enumerate(m.output_specs):
+                    dep[o, [m.input_index(name) for name in declared[v.name]]] = True
+            deps.append(dep)
+            needed.append(np.zeros(n_out, dtype=bool))
+            valid.append(np.zeros(n_out, dtype=bool))
+        for _, _, s, ib in self.links:
+            needed[s][ib] = True
+
+        def settled_inputs(i):
+            ok = np.ones(deps[i].shape[1], dtype=bool)
+            for ia, s, ib in incoming[i]:
+                ok[ia] &= valid[s][ib]
+            linked = all(bool(ok[ia].all()) for ia, _, _ in incoming[i])
+            for k, _ in self.driven.get(i, ()):
+                ok[k] = linked
+            return ok
+
+        steps = []
+        while any((nd & ~v).any() for nd, v in zip(needed, valid)):
+            progress = False
+            for i in self.order:
+                if not (needed[i] & ~valid[i]).any():
+                    continue
+                ok = settled_inputs(i)
+                can = ~(deps[i] & ~ok).any(axis=1)
+                if (can & needed[i] & ~valid[i]).any():
+                    steps.append((i, ok))
+                    valid[i] |= can
+                    progress = True
+            if not progress:
+                plan = None
+                break
+        else:
+            last = {i: bool(ok.all()) for i, ok in steps}
+            finals = [(i, np.ones(deps[i].shape[1], dtype=bool)) for i in self.order
+                      if not last.get(i, False)]
+            plan = (incoming, steps, finals)
+        self._plan_cache = (key, plan)
+        return plan
+
+    def _apply(self, i: int, x_i: np.ndarray, u: np.ndarray, ys: list, incoming) -> None:
+        """Model i's inputs ``u`` from the outputs ``ys`` evaluated so far, driven inputs
+        after them."""
+        for ia, s, ib in incoming:
+            if ys[s] is not None:
+                u[ia] = ys[s][ib]
+        for k, value in self.driven.get(i, ()):
+            u[k] = value(x_i, u) if callable(value) else value
+
+    def _settle(self, t: float, x: np.ndarray, full: bool):
+        """Inputs of every model at (t, x), connections applied, and the outputs: every
+        model's at its settled inputs (``full``), or only those the connections read (the
+        others may be left from an evaluation at unsettled inputs, or None)."""
+        plan = self._plan()
+        if plan is None:
+            return self._settle_rounds(t, x)
+        incoming, steps, finals = plan
         n = len(self.models)
         us = [m.default_inputs() for m in self.models]
         ys: list = [None] * n
         used: list = [None] * n
+        for slot, (i, ok) in enumerate(steps + finals if full else steps):
+            x_i = x[self.slices[i]]
+            self._apply(i, x_i, us[i], ys, incoming[i])
+            if used[i] is None or not np.array_equal(used[i], us[i]):
+                ys[i], fresh = self._outputs(slot, i, t, x_i, us[i], ok)
+                # outputs reused from another evaluation hold only the settled ones
+                used[i] = us[i].copy() if fresh else None
+        if not full:
+            for i in self.order:
+                self._apply(i, x[self.slices[i]], us[i], ys, incoming[i])
+        return us, ys
+
+    def _settle_rounds(self, t: float, x: np.ndarray):
+        """The connections applied in as many rounds as models (an algebraic loop: no
+        evaluation order settles every input); a model whose inputs have not changed since
+        its last evaluation in this call is not evaluated again."""
+        n = len(self.models)
+        us = [m.default_inputs() for m in self.models]
+        ys: list = [None] * n
+        used: list = [None] * n
+        incoming = [[(ia, s, ib) for d, ia, s, ib in self.links if d == i] for i in range(n)]
         for _ in range(n):
             for i in self.order:
                 xi = x[self.slices[i]]
-                for d, ia, s, ib in self.links:
-                    if d == i and ys[s] is not None:
-                        us[i][ia] = ys[s][ib]
-                for k, value in self.driven.get(i, ()):
-                    us[i][k] = value(xi, us[i]) if callable(value) else value
+                self._apply(i, xi, us[i], ys, incoming[i])
                 if used[i] is None or not np.array_equal(used[i], us[i]):
                     ys[i] = self.models[i].outputs(t, xi, us[i])
                     used[i] = us[i].copy()
         return us, ys
 
-    def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
-        us, _ = self.inputs_outputs(t, x)
-        return np.concatenate([m.derivatives(t, x[sl], u)
-                               for m, sl, u in zip(self.models, self.slices, us)])
+    # -- evaluations, remembered within a Jacobian -----------------------------------------
+    def _outputs(self, slot: int, i: int, t: float, x_i: np.ndarray, u: np.ndarray,
+                 settled: np.ndarray):
+        """Model i's outputs at (t, x_i, u) and True, at evaluation ``slot`` of the plan;
+        within :meth:`jacobian` the last evaluation at this slot with the same t, x_i and
+        settled inputs ``u[settled]`` is reused instead (its outputs that depend on settled
+        inputs alone are the same numbers), and False."""
+        memo = self.__dict__.get("_memo")
+        if memo is None:
+            return self.models[i].outputs(t, x_i, u), True
+        key = (t, x_i.tobytes(), u[settled].tobytes())
+        hit = memo.get(("y", slot))
+        if hit is not None and hit[0] == key:
+            return hit[1], False
+        y = self.models[i].outputs(t, x_i, u)
+        memo[("y", slot)] = (key, y)
+        return y, True
+
+    def _derivatives(self, i: int, t: float, x_i: np.ndarray, u: np.ndarray):
+        """Model i's derivatives at (t, x_i, u); within :meth:`jacobian` the last evaluation
+        with the same (t, x_i, u) is reused."""
+        memo = self.__dict__.get("_memo")
+        if memo is None:
+            return self.models[i].derivatives(t, x_i, u)
+        key = (t, x_i.tobytes(), u.tobytes())
+        hit = memo.get(("dx", i))
+        if hit is not None and hit[0] == key:
+            return hit[1]
+        dx = self.models[i].derivatives(t, x_i, u)
+        memo[("dx", i)] = (key, dx)
+        return dx
 
     def jacobian(self, x: np.ndarray | None = None, t: float = 0.0,
                  rel: float = 1e-7, floor: float = 1e-8) -> np.ndarray:
-        """Central finite-difference Jacobian of ``rhs`` at ``x`` (default: the equilibrium)."""
+        """Central finite-difference Jacobian of ``rhs`` at ``x`` (default: the equilibrium).
+
+        A column perturbs one model's state: the evaluations of the other models whose
+        state and (settled) inputs it leaves as they were are reused from the column before
+        (the same numbers; no discrete state advances within the Jacobian)."""
         x = self.initial_state() if x is None else np.asarray(x, dtype=float)
         n = len(x)
         jac = np.zeros((n, n))
-        for k in range(n):
-            h = rel * max(abs(x[k]), 1.0) if abs(x[k]) > 1e-3 else floor
-            xp, xm = x.copy(), x.copy()
-            xp[k] += h
-            xm[k] -= h
-            jac[:, k] = (self.rhs(t, xp) - self.rhs(t, xm)) / (2 * h)
+        self._memo = {}
+        try:
+            for k in range(n):
+                h = rel * max(abs(x[k]), 1.0) if abs(x[k]) > 1e-3 else floor
+                xp, xm = x.copy(), x.copy()
+                xp[k] += h
+                xm[k] -= h
+                jac[:, k] = (self.rhs(t, xp) - self.rhs(t, xm)) / (2 * h)
+        finally:
+            self._memo = None
         return jac
 
 

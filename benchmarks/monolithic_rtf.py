@@ -1,0 +1,173 @@
+"""CPU cost of the monolithic reference: real-time factor, right-hand side, set-up, Jacobian.
+
+    python benchmarks/monolithic_rtf.py [--stop 0.3] [--repeat 3] [--json out.json]
+    python benchmarks/monolithic_rtf.py --compare before.json after.json
+
+Runs ``railcosim.analysis.monolithic.simulate_monolithic`` (what ``railcosim run
+--monolithic`` runs: DOP853, rtol 1e-8, atol 1e-10) on the default scenario
+(``railcosim.cli.DEFAULT_SCENARIO``, the Y32 bogie on the elastic track over the 2.1 mm
+defect at 66.22 m/s) from 0 to ``--stop`` s and prints, as the median of ``--repeat``
+runs in this one process (CPU time, ``time.process_time``):
+
+- the whole run's CPU time [s] and its real-time factor, simulated seconds per CPU second;
+- the right-hand sides per simulated second;
+- the CPU time per right-hand side [us] and, from one more run with the models' methods
+  timed, its split into the models' derivatives, their outputs and the rest (the assembly's
+  own work);
+- the set-up (``Assembly.from_scenario``, the models' instantiation) [s] and one
+  finite-difference Jacobian (``Assembly.jacobian``, 2 right-hand sides per state) [s], on
+  the default scenario and on ``scenarios/messouci_fig4.toml`` (the Messouci coach on two
+  bogies).
+
+Only the public API is used, so that the same script measures an older checkout (run it
+with that checkout's interpreter, write ``--json``, then ``--compare`` the two files).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from railcosim.analysis.monolithic import Assembly, simulate_monolithic
+from railcosim.cli import DEFAULT_SCENARIO
+from railcosim.master import load_scenario
+
+MESSOUCI = "messouci_fig4.toml"
+
+
+def _cpu(fn, repeat: int) -> tuple[float, object]:
+    """Median CPU time [s] of ``repeat`` calls of ``fn`` and the last call's result."""
+    times, out = [], None
+    for _ in range(repeat):
+        t0 = time.process_time()
+        out = fn()
+        times.append(time.process_time() - t0)
+    return statistics.median(times), out
+
+
+class _Timed:
+    """Wraps the ``derivatives`` and ``outputs`` of the given model classes with CPU timers
+    (class attributes, restored by :meth:`restore`)."""
+
+    def __init__(self, classes):
+        self.spent = {"derivatives": 0.0, "outputs": 0.0}
+        self.calls = {"derivatives": 0, "outputs": 0}
+        self._saved = []
+        for cls in set(classes):
+            for name in ("derivatives", "outputs"):
+                original = getattr(cls, name)
+                self._saved.append((cls, name, cls.__dict__.get(name)))
+                setattr(cls, name, self._wrap(name, original))
+
+    def _wrap(self, name, original):
+        def timed(model, t, x, u):
+            t0 = time.process_time()
+            try:
+                return original(model, t, x, u)
+            finally:
+                self.spent[name] += time.process_time() - t0
+                self.calls[name] += 1
+        return timed
+
+    def restore(self) -> None:
+        for cls, name, value in self._saved:
+            if value is None:
+                delattr(cls, name)
+            else:
+                setattr(cls, name, value)
+
+
+def _classes(scenario) -> list[type]:
+    return [type(m) for m in Assembly.from_scenario(scenario).models]
+
+
+def run_case(stop: float, repeat: int) -> dict:
+    out: dict = {"stop": stop, "repeat": repeat}
+    with tempfile.TemporaryDirectory() as tmp:
+        def scenario():
+            sc = load_scenario(DEFAULT_SCENARIO)
+            sc.simulation.stop_time = stop
+            return sc
+
+        def run():
+            return simulate_monolithic(scenario(), Path(tmp) / "run")
+
+        cpu, result = _cpu(run, repeat)
+        n_rhs = result.algorithm_stats["rhs_calls"]
+        out.update(run_cpu=cpu, rtf=stop / cpu, rhs_calls=n_rhs, rhs_per_s=n_rhs / stop,
+                   us_per_rhs=1e6 * cpu / n_rhs)
+        timer = _Timed(_classes(scenario()))
+        try:
+            t0 = time.process_time()
+            timed = simulate_monolithic(scenario(), Path(tmp) / "timed")
+            total = time.process_time() - t0
+        finally:
+            timer.restore()
+        # the recording after the solve evaluates outputs too: per right-hand side, both
+        # counted over the solver's calls
+        n = timed.algorithm_stats["rhs_calls"]
+        out.update(us_derivatives=1e6 * timer.spent["derivatives"] / n,
+                   us_outputs=1e6 * timer.spent["outputs"] / n,
+                   outputs_calls_per_rhs=timer.calls["outputs"] / n,
+                   derivatives_calls_per_rhs=timer.calls["derivatives"] / n,
+                   us_timed_total=1e6 * total / n)
+    for key, name in (("default", DEFAULT_SCENARIO), ("messouci_fig4", MESSOUCI)):
+        sc = load_scenario(name)
+        setup, asm = _cpu(lambda: Assembly.from_scenario(sc), repeat)
+        jac, _ = _cpu(asm.jacobian, repeat)
+        out[key] = {"setup_cpu": setup, "jacobian_cpu": jac, "n_states": asm.n_states}
+    return out
+
+
+ROWS = (
+    ("run CPU time [s]", lambda r: r["run_cpu"], "{:.2f}"),
+    ("real-time factor (CPU) [1]", lambda r: r["rtf"], "{:.4f}"),
+    ("right-hand sides", lambda r: r["rhs_calls"], "{:d}"),
+    ("right-hand sides per simulated s", lambda r: r["rhs_per_s"], "{:.0f}"),
+    ("CPU per right-hand side [us]", lambda r: r["us_per_rhs"], "{:.0f}"),
+    ("  models' derivatives [us]", lambda r: r["us_derivatives"], "{:.0f}"),
+    ("  models' outputs [us]", lambda r: r["us_outputs"], "{:.0f}"),
+    ("  outputs calls per rhs", lambda r: r["outputs_calls_per_rhs"], "{:.2f}"),
+    ("default: set-up [s]", lambda r: r["default"]["setup_cpu"], "{:.3f}"),
+    ("default: one Jacobian [s]", lambda r: r["default"]["jacobian_cpu"], "{:.3f}"),
+    ("messouci_fig4: set-up [s]", lambda r: r["messouci_fig4"]["setup_cpu"], "{:.3f}"),
+    ("messouci_fig4: one Jacobian [s]", lambda r: r["messouci_fig4"]["jacobian_cpu"], "{:.3f}"),
+)
+
+
+def table(columns: list[tuple[str, dict]]) -> str:
+    head = f"{'':36}" + "".join(f"{name:>12}" for name, _ in columns)
+    lines = [head]
+    for label, get, fmt in ROWS:
+        lines.append(f"{label:36}" + "".join(f"{fmt.format(get(r)):>12}" for _, r in columns))
+    if len(columns) == 2:
+        (_, a), (_, b) = columns
+        lines.append(f"{'speed-up of the run (CPU) [1]':36}{'':12}"
+                     f"{a['run_cpu'] / b['run_cpu']:>12.2f}")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--stop", type=float, default=0.3, help="simulated time [s]")
+    parser.add_argument("--repeat", type=int, default=3, help="runs per figure (median)")
+    parser.add_argument("--json", help="write the figures to this file")
+    parser.add_argument("--compare", nargs=2, metavar=("BEFORE", "AFTER"),
+                        help="print two --json files side by side and exit")
+    args = parser.parse_args()
+    if args.compare:
+        cols = [(Path(p).stem, json.loads(Path(p).read_text())) for p in args.compare]
+        print(table(cols))
+        return
+    result = run_case(args.stop, args.repeat)
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=1))
+    print(table([("this", result)]))
+
+
+if __name__ == "__main__":
+    main()
