@@ -9,8 +9,8 @@ inputs of each component carry values of t + H (``step_end_inputs``, set in the 
 sequences ``Component`` calls through the ``Exchange``: per step and per component, one
 batched get of the outputs it must provide and one batched set of the inputs it receives.
 
-* Jacobi: every component steps from the values of time t; then all outputs are read and
-  all inputs set.  A change crosses one connection per step.
+* Jacobi: all inputs are set to the outputs of time t, then every component steps; then
+  all outputs are read.  A change crosses one connection per step.
 * Gauss-Seidel: components step one after the other in ``order``; each first receives the
   newest outputs (of time t + H from those already stepped) and its outputs are read right
   after its step.  A change crosses a whole chain in order in one step.
@@ -44,8 +44,11 @@ class CouplingAlgorithm(Protocol):
     def __init__(self, exchange: Exchange, order: list[str], system: System) -> None: ...
 
     def step(self, t: float, h: float) -> None:
-        """Advance every component from ``t`` to ``t + h`` [s]; the exchange's value table
-        then holds the outputs at t + h.  Raises CosimError when the step fails."""
+        """Advance every component from ``t`` to ``t + h`` [s], setting every connected
+        input before its doStep; the exchange's value table then holds the outputs at
+        t + h, and the components the accepted step with no input set after it (so an
+        observer's ``Probe`` reads outputs consistent with that step).  Raises CosimError
+        when the step fails."""
 
     @staticmethod
     def step_end_inputs(system: System, order: list[str]) -> dict[str, list[str]]:
@@ -75,10 +78,10 @@ class Jacobi(_Explicit):
 
     def step(self, t: float, h: float) -> None:
         ex = self.exchange
+        ex.write_all()
         for n in self.order:
             ex.components[n].do_step(t, h)
         ex.read_all()
-        ex.write_all()
 
     @staticmethod
     def step_end_inputs(system: System, order: list[str]) -> dict[str, list[str]]:

@@ -4,6 +4,11 @@ It instantiates with logging on and keeps the FMU's messages, maps variable name
 references, offers one batched get and one batched set of Reals per call, saves and
 restores the FMU state, and turns every failed FMI call into a ``ComponentError`` naming
 the instance, the time and the FMU's last messages.
+
+The calls of every trial step (``get``/``put`` of a ``RealBatch``, ``do_step``,
+``set_state``) go straight to the FMU's C functions, their argument types declared here,
+with value references and values in C arrays allocated once per batch: fmpy's Python
+wrappers build both arrays and a list on every call (about 6 us a call, issue 13).
 """
 
 from __future__ import annotations
@@ -12,14 +17,18 @@ import atexit
 import logging
 import shutil
 import tempfile
-from ctypes import byref
+from ctypes import POINTER, byref, c_size_t
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.fmi2 import (FMU2Slave, fmi2Boolean, fmi2CallbackAllocateMemoryTYPE,
+                       fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
+                       fmi2Component, fmi2FMUstate, fmi2Real, fmi2Status, fmi2True,
+                       fmi2ValueReference)
 
 from .errors import ComponentError, ScenarioError
 
@@ -68,6 +77,32 @@ class FmuDescription:
         if self._unzipped is not None:
             shutil.rmtree(self._unzipped, ignore_errors=True)
             self._unzipped = None
+
+
+class RealBatch:
+    """A fixed set of Real variables of an instance, got or set together again and again:
+    their value references and a value buffer as C arrays allocated once; ``values`` is a
+    numpy view of the buffer (``Component.get`` fills it, ``Component.put`` sets what it
+    holds), in the SI unit of each variable."""
+
+    def __init__(self, vrs: list[int]):
+        self.vrs = [int(v) for v in vrs]
+        self.size = len(self.vrs)
+        self.c_vrs = (fmi2ValueReference * self.size)(*self.vrs)
+        self.c_values = (fmi2Real * self.size)()
+        self.values = np.ctypeslib.as_array(self.c_values) if self.size else np.zeros(0)
+
+
+#: the C functions called directly (``Component._bind``): name -> argument types
+_DIRECT = {
+    "fmi2GetReal": [fmi2Component, POINTER(fmi2ValueReference), c_size_t, POINTER(fmi2Real)],
+    "fmi2SetReal": [fmi2Component, POINTER(fmi2ValueReference), c_size_t, POINTER(fmi2Real)],
+    "fmi2DoStep": [fmi2Component, fmi2Real, fmi2Real, fmi2Boolean],
+    "fmi2SetFMUstate": [fmi2Component, fmi2FMUstate],
+}
+#: the worst status a call may return and still count as done (fmpy's rule)
+_FMI2_WARNING = 1
+_FMI2_FATAL = 4
 
 
 _DESCRIPTIONS: dict[tuple[str, int, int], FmuDescription] = {}
@@ -140,6 +175,7 @@ class Component:
         self.messages: list[str] = []
         self.time = 0.0
         self._fmu: FMU2Slave | None = None
+        self._direct: dict = {}
         self._instantiated = False
         self._fatal = False
         _LIVE[name] = self
@@ -159,6 +195,25 @@ class Component:
                 self._fatal = True
             raise ComponentError(self.name, self.time, what, self.messages or [str(err)]) from None
 
+    def _check(self, what: str, status: int) -> None:
+        """A ComponentError for a direct call that returned ``status`` worse than a warning
+        (as ``_call`` raises for fmpy's calls)."""
+        if status > _FMI2_WARNING:
+            if status == _FMI2_FATAL:
+                self._fatal = True
+            raise ComponentError(self.name, self.time, what,
+                                 self.messages or [str(FMICallException(what, status))])
+
+    def _bind(self) -> None:
+        """The C functions of ``_DIRECT`` from the FMU's library, argument types declared
+        (fresh function objects: fmpy's own keep theirs)."""
+        dll = self._fmu.dll
+        self._direct = {}
+        for name, argtypes in _DIRECT.items():
+            func = dll[name]
+            func.argtypes, func.restype = argtypes, fmi2Status
+            self._direct[name] = func
+
     # -- life cycle ----------------------------------------------------------------------
     def instantiate(self, start_time: float, stop_time: float | None = None) -> None:
         d = self.description
@@ -170,6 +225,7 @@ class Component:
             raise ComponentError(self.name, start_time, "fmi2Instantiate",
                                  self.messages or [str(err)]) from None
         self._instantiated = True
+        self._bind()
         self.time = start_time
         self._call("fmi2SetupExperiment", self._fmu.setupExperiment, None, start_time, stop_time)
         self._call("fmi2EnterInitializationMode", self._fmu.enterInitializationMode)
@@ -202,14 +258,38 @@ class Component:
         self._call("fmi2ExitInitializationMode", self._fmu.exitInitializationMode)
 
     def do_step(self, t: float, h: float) -> None:
+        """fmi2DoStep from ``t`` over ``h`` [s] (noSetFMUStatePriorToCurrentPoint true, as
+        fmpy's ``doStep`` passes it)."""
         self.time = t
-        self._call("fmi2DoStep", self._fmu.doStep, t, h)
+        self._check("fmi2DoStep", self._direct["fmi2DoStep"](
+            self._fmu.component, t, h, fmi2True))
         self.time = t + h
 
+    def batch(self, vrs: list[int]) -> RealBatch:
+        """A ``RealBatch`` of the value references ``vrs`` for repeated ``get``/``put``."""
+        return RealBatch(vrs)
+
+    def get(self, batch: RealBatch) -> np.ndarray:
+        """One fmi2GetReal of the batch's variables into its buffer; returns
+        ``batch.values`` (overwritten by the next ``get`` of this batch)."""
+        if batch.size:
+            self._check("fmi2GetReal", self._direct["fmi2GetReal"](
+                self._fmu.component, batch.c_vrs, batch.size, batch.c_values))
+        return batch.values
+
+    def put(self, batch: RealBatch) -> None:
+        """One fmi2SetReal of the batch's variables to the values in ``batch.values``."""
+        if batch.size:
+            self._check("fmi2SetReal", self._direct["fmi2SetReal"](
+                self._fmu.component, batch.c_vrs, batch.size, batch.c_values))
+
     def get_reals(self, vrs: list[int]) -> list[float]:
+        """The Real variables ``vrs`` (one fmi2GetReal through fmpy; for occasional reads,
+        ``get`` for repeated ones)."""
         return self._call("fmi2GetReal", self._fmu.getReal, vrs) if vrs else []
 
     def set_reals(self, vrs: list[int], values) -> None:
+        """Set the Real variables ``vrs`` to ``values`` (one fmi2SetReal through fmpy)."""
         if vrs:
             self._call("fmi2SetReal", self._fmu.setReal, vrs, list(values))
 
@@ -217,7 +297,8 @@ class Component:
         return self._call("fmi2GetFMUstate", self._fmu.getFMUstate)
 
     def set_state(self, state) -> None:
-        self._call("fmi2SetFMUstate", self._fmu.setFMUstate, state)
+        self._check("fmi2SetFMUstate", self._direct["fmi2SetFMUstate"](
+            self._fmu.component, state))
 
     def free_state(self, state) -> None:
         self._call("fmi2FreeFMUstate", self._fmu.freeFMUstate, state)

@@ -1,11 +1,14 @@
-"""The exchange with the FMUs: one flat value table and, per component, one batched get of
-the outputs it provides and one batched set of the inputs it receives.
+"""The exchange with the FMUs: one flat value table of the connected outputs and, per
+component, one batched get of the outputs it provides and one batched set of the inputs it
+receives, on buffers allocated once (``railcosim.master.component.RealBatch``).
 
-``Exchange`` is planned once from a ``System`` (its connections) and the outputs the
-observers want besides (recorded signals, stop conditions); the algorithms
+``Exchange`` is planned once from a ``System`` (its connections); the algorithms
 (``railcosim.master.algorithms``, ``railcosim.master.implicit``) and the observers
-(``railcosim.master.observers``) see the FMUs only through it.  Values are in the SI unit
-of each variable (the connections are unit-checked by the ``System``).
+(``railcosim.master.observers``) see the FMUs only through it.  The coupling reads only
+what some input needs, on every trial step; what an observer wants besides (recorded
+signals, stop conditions) it fetches through a ``Probe`` when it needs it, at a
+communication point and on its own cadence (issue 13, "lean FMI traffic").  Values are in
+the SI unit of each variable (the connections are unit-checked by the ``System``).
 """
 
 from __future__ import annotations
@@ -19,52 +22,77 @@ from .system import System
 class Exchange:
     """Where each connected input's value comes from, as flat index arrays.
 
-    ``read(name)`` stores the outputs of one component in one flat value table;
-    ``write(name)`` gathers the values of its inputs from that table and sets them in one
-    call.  Extra outputs (recorded but not connected) are read in the same call.
+    ``read(name)`` stores the connected outputs of one component in the flat value table
+    ``values``; ``write(name)`` gathers the values of its inputs from that table into its
+    input buffer (``inputs(name)``) and sets them in one call (``send(name)``).  An
+    algorithm that sets some inputs to values of its own (the implicit solve's lagged
+    inputs) overwrites them in ``inputs(name)`` before ``send(name)``: one set per input.
     """
 
-    def __init__(self, system: System, components: dict[str, Component],
-                 extra_outputs: dict[str, list[str]] | None = None):
+    def __init__(self, system: System, components: dict[str, Component]):
+        self.system = system
         self.components = components
-        extra_outputs = extra_outputs or {}
         wanted: dict[str, list[str]] = {n: [] for n in system.names}
         for c in system.connections:
             if c.output not in wanted[c.source]:
                 wanted[c.source].append(c.output)
-        for n, names in extra_outputs.items():
-            wanted[n] += [v for v in names if v not in wanted[n]]
         self.read_names = wanted
-        self.read_vrs: dict[str, list[int]] = {}
         self.slices: dict[str, slice] = {}
         offset = 0
         for n in system.names:
-            self.read_vrs[n] = [system.variable(n, v).vr for v in wanted[n]]
             self.slices[n] = slice(offset, offset + len(wanted[n]))
             offset += len(wanted[n])
         self.values = np.zeros(offset)
-        self.write_vrs: dict[str, list[int]] = {}
+        self._reads = {n: components[n].batch([system.variable(n, v).vr for v in wanted[n]])
+                       for n in components}
+        self.write_inputs: dict[str, list[str]] = {}
         self.write_from: dict[str, np.ndarray] = {}
+        self._writes = {}
         for n in system.names:
             conns = system.inputs_of(n)
-            self.write_vrs[n] = [system.variable(n, c.input).vr for c in conns]
+            self.write_inputs[n] = [c.input for c in conns]
             self.write_from[n] = np.array(
                 [self.slices[c.source].start + wanted[c.source].index(c.output) for c in conns],
                 dtype=int)
+            if n in components:
+                self._writes[n] = components[n].batch(
+                    [system.variable(n, c.input).vr for c in conns])
 
     def index(self, comp: str, output: str) -> int:
-        """Position of ``comp.output`` in the value table."""
-        return self.slices[comp].start + self.read_names[comp].index(output)
+        """Position of the connected output ``comp.output`` in the value table (any other
+        output an observer reads through a ``probe``)."""
+        try:
+            return self.slices[comp].start + self.read_names[comp].index(output)
+        except (KeyError, ValueError):
+            raise KeyError(f"'{comp}.{output}' feeds no input, so it is not in the exchange's "
+                           "value table; read it with Exchange.probe") from None
+
+    def input_position(self, comp: str, input_name: str) -> int:
+        """Position of the connected input ``comp.input_name`` in ``inputs(comp)``."""
+        return self.write_inputs[comp].index(input_name)
 
     def read(self, name: str) -> None:
-        vrs = self.read_vrs[name]
-        if vrs:
-            self.values[self.slices[name]] = self.components[name].get_reals(vrs)
+        """One batched get of the connected outputs of ``name`` into the value table."""
+        batch = self._reads[name]
+        if batch.size:
+            self.values[self.slices[name]] = self.components[name].get(batch)
+
+    def inputs(self, name: str) -> np.ndarray:
+        """The input buffer of ``name`` filled from the value table (ordered as
+        ``write_inputs[name]``); ``send(name)`` sets what it holds."""
+        batch = self._writes[name]
+        batch.values[:] = self.values[self.write_from[name]]
+        return batch.values
+
+    def send(self, name: str) -> None:
+        """One batched set of the input buffer of ``name``."""
+        self.components[name].put(self._writes[name])
 
     def write(self, name: str) -> None:
-        vrs = self.write_vrs[name]
-        if vrs:
-            self.components[name].set_reals(vrs, self.values[self.write_from[name]])
+        """Set the inputs of ``name`` to the values of their sources in the table."""
+        if self._writes[name].size:
+            self.inputs(name)
+            self.send(name)
 
     def read_all(self) -> None:
         for n in self.components:
@@ -73,3 +101,41 @@ class Exchange:
     def write_all(self) -> None:
         for n in self.components:
             self.write(n)
+
+    def probe(self, pairs: list[tuple[str, str]]) -> "Probe":
+        """A ``Probe`` of the (component, variable) pairs: outputs or locals."""
+        return Probe(self, pairs)
+
+
+class Probe:
+    """The current values of some variables for an observer, in the order of ``pairs``:
+    those the coupling reads are taken from the value table, the others fetched on each
+    ``values()`` call, one batched get per component.  Call it at a communication point
+    (the components hold the accepted step, as after every ``CouplingAlgorithm.step``)."""
+
+    def __init__(self, exchange: Exchange, pairs: list[tuple[str, str]]):
+        self.exchange = exchange
+        self._out = np.zeros(len(pairs))
+        table_pos, table_idx = [], []
+        fetch: dict[str, tuple[list[int], list[int]]] = {}
+        for k, (comp, var) in enumerate(pairs):
+            if var in exchange.read_names.get(comp, ()):
+                table_pos.append(k)
+                table_idx.append(exchange.index(comp, var))
+            else:
+                vrs, pos = fetch.setdefault(comp, ([], []))
+                vrs.append(exchange.system.variable(comp, var).vr)
+                pos.append(k)
+        self._table_pos = np.array(table_pos, dtype=int)
+        self._table_idx = np.array(table_idx, dtype=int)
+        self._fetch = [(exchange.components[c], exchange.components[c].batch(vrs),
+                        np.array(pos, dtype=int)) for c, (vrs, pos) in fetch.items()]
+
+    def values(self) -> np.ndarray:
+        """The values now [SI], in the order of the pairs (a buffer the next call
+        overwrites)."""
+        out = self._out
+        out[self._table_pos] = self.exchange.values[self._table_idx]
+        for comp, batch, pos in self._fetch:
+            out[pos] = comp.get(batch)
+        return out

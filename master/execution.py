@@ -11,9 +11,10 @@ then
    calculatedParameter in Initialization Mode, its source's parameters all set, and set on
    its target before any component leaves Initialization Mode; ``bound_parameters`` keeps
    them);
-2. plans the ``Exchange`` (connected outputs and those the observers read), lets the
-   initial values settle through the chain (one pass per component), leaves
-   initialisation mode and exchanges once more;
+2. plans the ``Exchange`` (the connected outputs; the observers fetch what they read
+   besides through their ``Exchange.probe``), lets the initial values settle through the
+   chain (one pass per component), leaves initialisation mode and reads the outputs once
+   more (each algorithm sets the inputs before its first doStep);
 3. starts the observers, builds the algorithm (``ALGORITHMS[settings.algorithm]``) and
    takes ``n_steps`` communication steps of ``settings.step`` [s], calling every observer
    after each; the run ends early when an observer gives a stop reason;
@@ -107,18 +108,13 @@ class Execution:
                 comp.instantiate(s.start_time, s.stop_time)
                 comp.set_parameters(self.parameters[n])
             self.bound_parameters = bind_parameters(system, components)
-            extra: dict[str, list[str]] = {n: [] for n in system.names}
-            for obs in observers:
-                for comp_name, var in obs.outputs():
-                    extra[comp_name].append(var)
-            exchange = Exchange(system, {n: components[n] for n in order}, extra)
+            exchange = Exchange(system, {n: components[n] for n in order})
             for _ in range(len(order)):   # let initial values settle through the chain
                 exchange.read_all()
                 exchange.write_all()
             for n in order:
                 components[n].exit_initialization()
             exchange.read_all()
-            exchange.write_all()
             if latch.hit:
                 raise KeyboardInterrupt
             self._run_steps(exchange, observers, latch)

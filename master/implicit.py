@@ -7,10 +7,11 @@ start of the step.  This scheme makes those values consistent at the end of the 
 
 1. save the state of every component (``fmi2GetFMUstate``);
 2. guess the lagged inputs at t + H (linear extrapolation of the last accepted values);
-3. trial step: restore the states, set the guess, step every component in order with all
-   inputs varying linearly over the step (``coupling.input_order = 1`` and every input
-   stamped at t + H), read the outputs that feed the lagged inputs; the residual is
-   guess - those outputs;
+3. trial step: restore the states (not before the first trial: the components are at
+   them), set every input once (the lagged ones to the guess), step every component in
+   order with all inputs varying linearly over the step (``coupling.input_order = 1`` and
+   every input stamped at t + H), read the connected outputs; the residual is guess - the
+   outputs that feed the lagged inputs;
 4. Newton update of the guess with a Jacobian of the residual, kept up to date by Broyden's
    rank-one updates and rebuilt by finite differences when the iteration stalls (a contact
    opening or closing changes it abruptly); repeat 3-4 until the residual is below
@@ -60,11 +61,12 @@ class ImplicitInterface:
         # where each lagged input is set, and where its source value sits in the value table
         self._targets = sorted({c.target for c in lagged}, key=rank.get)
         self._src = np.array([exchange.index(c.source, c.output) for c in lagged], dtype=int)
-        self._dst: dict[str, tuple[list[int], np.ndarray]] = {}
+        # per target: the lagged inputs' positions in its input buffer, and in the iterate
+        self._dst: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         for comp in self._targets:
             idx = [k for k, c in enumerate(lagged) if c.target == comp]
-            vrs = [system.variable(comp, lagged[k].input).vr for k in idx]
-            self._dst[comp] = (vrs, np.array(idx, dtype=int))
+            pos = [exchange.input_position(comp, lagged[k].input) for k in idx]
+            self._dst[comp] = (np.array(pos, dtype=int), np.array(idx, dtype=int))
         self.n = len(lagged)
         units = [system.variable(c.target, c.input).unit for c in lagged]
         self._atol = np.array([rtol * TYPICAL.get(u, 1.0) for u in units])
@@ -128,14 +130,18 @@ class ImplicitInterface:
 
     def _solve(self, states, t: float, h: float) -> tuple[bool, np.ndarray, np.ndarray]:
         """Newton on the lagged inputs at t + h; the components end at the last trial.  A
-        singular Jacobian ends the iteration unconverged (``_singular`` set)."""
+        singular Jacobian ends the iteration unconverged (``_singular`` set).  The first
+        trial starts from the states just saved, so it restores nothing; the tolerance and
+        the scaled residual norm of an iterate are computed once."""
         self._singular = False
         w = self._predict(t + h)
-        r = self._trial(states, t, h, w)
+        r = self._trial(states, t, h, w, restore=False)
         if self.jacobian is None or self._jacobian_step != h:
             r = self._build_jacobian(states, t, h, w, r)
+        tol = self._tol(w)
+        err = None                     # the scaled norm |r / tol| once it is needed
         for _ in range(self.max_iterations):
-            if self._converged(r, w):
+            if _within(r, tol):
                 return True, w, r
             try:
                 dw = -np.linalg.solve(self.jacobian, r)
@@ -144,27 +150,36 @@ class ImplicitInterface:
                 return False, w, r
             w_new = w + dw
             r_new = self._trial(states, t, h, w_new)
-            if np.linalg.norm(r_new / self._tol(w_new)) > 0.5 * np.linalg.norm(
-                    r / self._tol(w)):
+            tol_new = self._tol(w_new)
+            err_new = np.linalg.norm(r_new / tol_new)
+            if err is None:
+                err = np.linalg.norm(r / tol)
+            if err_new > 0.5 * err:
                 # stalled: the Jacobian changed (contact opened or closed): rebuild it
                 r_new = self._build_jacobian(states, t, h, w_new, r_new)
+                err_new = None
             else:
                 self._broyden(dw, r_new - r)
-            w, r = w_new, r_new
-        return self._converged(r, w), w, r
+            w, r, tol, err = w_new, r_new, tol_new, err_new
+        return _within(r, tol), w, r
 
-    def _trial(self, states, t: float, h: float, w: np.ndarray) -> np.ndarray:
-        """Restore, step every component in order with the lagged inputs at ``w``; return the
-        residual w - (their sources' outputs at t + H)."""
+    def _trial(self, states, t: float, h: float, w: np.ndarray,
+               restore: bool = True) -> np.ndarray:
+        """Restore (unless ``restore`` is False: the components are at the saved states),
+        step every component in order with the lagged inputs at ``w``; return the residual
+        w - (their sources' outputs at t + H).  One set per component: its input buffer
+        from the value table, the lagged inputs overwritten with ``w``."""
         ex = self.exchange
         self.trials += 1
         for n in self.order:
             comp = ex.components[n]
-            comp.set_state(states[n])
-            ex.write(n)
+            if restore:
+                comp.set_state(states[n])
+            u = ex.inputs(n)
             if n in self._dst:
-                vrs, idx = self._dst[n]
-                comp.set_reals(vrs, w[idx])
+                pos, idx = self._dst[n]
+                u[pos] = w[idx]
+            ex.send(n)
             comp.do_step(t, h)
             ex.read(n)
         return w - ex.values[self._src]
@@ -182,8 +197,6 @@ class ImplicitInterface:
     def _tol(self, w: np.ndarray) -> np.ndarray:
         return self.rtol * np.maximum(np.abs(w), self._scale) + self._atol
 
-    def _converged(self, r: np.ndarray, w: np.ndarray) -> bool:
-        return bool(np.all(np.abs(r) <= self._tol(w)))
 
     def _build_jacobian(self, states, t, h, w, r) -> np.ndarray:
         """Finite-difference Jacobian of the residual, one trial per lagged input; ends with
@@ -203,3 +216,8 @@ class ImplicitInterface:
         denom = float(dw @ dw)
         if denom > 0:
             self.jacobian += np.outer(dr - self.jacobian @ dw, dw) / denom
+
+
+def _within(r: np.ndarray, tol: np.ndarray) -> bool:
+    """Every residual within its tolerance (same unit)."""
+    return bool(np.all(np.abs(r) <= tol))

@@ -2,9 +2,10 @@
 
 ``Observer`` is the interface the execution (``railcosim.master.execution``) calls:
 
-* ``outputs()``: the (component, output) pairs it reads, so that the ``Exchange`` gets
-  them in the batched reads besides the connected outputs;
-* ``start(t, exchange)``: once, after initialisation, at the start time ``t`` [s];
+* ``start(t, exchange)``: once, after initialisation, at the start time ``t`` [s]; an
+  observer that reads outputs plans its ``exchange.probe(pairs)`` here and calls
+  ``probe.values()`` only at the points it needs them (the coupling itself reads only the
+  connected outputs, on every trial step);
 * ``after_step(step, t, exchange)``: after each communication step (``step`` steps done,
   time ``t`` [s]); a text ends the run after this step (the stop reason), None goes on;
 * ``finish(step, t, exchange)``: once, when the run ends at the stop time, at a stop
@@ -24,10 +25,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable
 
-import numpy as np
-
 from .errors import ScenarioError
-from .exchange import Exchange
+from .exchange import Exchange, Probe
 from .recorder import CsvRecorder
 from .scenario import COMPARISONS, parse_condition
 from .system import System
@@ -35,10 +34,6 @@ from .system import System
 
 class Observer:
     """Base of the observers: every hook does nothing (see the module docstring)."""
-
-    def outputs(self) -> list[tuple[str, str]]:
-        """(component, output) pairs this observer reads from the exchange."""
-        return []
 
     def start(self, t: float, exchange: Exchange) -> None:
         """The run starts at ``t`` [s]; the exchange holds the initial outputs."""
@@ -91,14 +86,11 @@ class Recording(Observer):
         self.units = [system.variable(c, v).unit for c, v in self.signals]
         self.decimation = decimation
         self.recorder: CsvRecorder | None = None
-        self._index = np.zeros(0, dtype=int)
+        self._probe: Probe | None = None
         self._last = -1
 
-    def outputs(self) -> list[tuple[str, str]]:
-        return self.signals
-
     def start(self, t: float, exchange: Exchange) -> None:
-        self._index = np.array([exchange.index(c, v) for c, v in self.signals], dtype=int)
+        self._probe = exchange.probe(self.signals)
         self.recorder = CsvRecorder(self.path, [f"{c}.{v}" for c, v in self.signals],
                                     self.units)
         self._record(0, t, exchange)
@@ -116,7 +108,7 @@ class Recording(Observer):
             self.recorder.close()
 
     def _record(self, step: int, t: float, exchange: Exchange) -> None:
-        self.recorder.record(t, exchange.values[self._index])
+        self.recorder.record(t, self._probe.values())
         self._last = step
 
 
@@ -131,17 +123,18 @@ class StopConditions(Observer):
                 raise ScenarioError(f"[simulation] stop_when: '{comp}.{var}' is not an "
                                     "output of a component")
         self._tests: list[tuple[str, int, Callable, float]] = []
-
-    def outputs(self) -> list[tuple[str, str]]:
-        return [(c, v) for c, v, _, _ in self.conditions]
+        self._probe: Probe | None = None
 
     def start(self, t: float, exchange: Exchange) -> None:
-        self._tests = [(f"{c}.{v} {op} {val:g}", exchange.index(c, v), COMPARISONS[op], val)
-                       for c, v, op, val in self.conditions]
+        self._probe = exchange.probe([(c, v) for c, v, _, _ in self.conditions])
+        self._tests = [(f"{c}.{v} {op} {val:g}", k, COMPARISONS[op], val)
+                       for k, (c, v, op, val) in enumerate(self.conditions)]
 
     def after_step(self, step: int, t: float, exchange: Exchange) -> str | None:
-        hit = next((text for text, i, op, val in self._tests if op(exchange.values[i], val)),
-                   None)
+        if not self._tests:
+            return None
+        now = self._probe.values()
+        hit = next((text for text, k, op, val in self._tests if op(now[k], val)), None)
         return None if hit is None else f"stopped at t = {t:.6g} s: {hit}"
 
 

@@ -16,7 +16,7 @@ from scipy.integrate import solve_ivp
 from railcosim.fmus.testing.oscillator import exact_solution
 from railcosim.master import CosimError, Scenario, simulate
 from railcosim.master.algorithms import ALGORITHMS, CouplingAlgorithm
-from railcosim.master.component import VariableInfo
+from railcosim.master.component import RealBatch, VariableInfo
 from railcosim.master.exchange import Exchange
 from railcosim.master.implicit import ImplicitInterface
 from railcosim.master.system import Connection, System
@@ -102,6 +102,16 @@ class _Stub:
 
     def free_state(self, state):
         pass
+
+    def batch(self, vrs):
+        return RealBatch(vrs)
+
+    def get(self, batch):
+        batch.values[:] = self.get_reals(batch.vrs)
+        return batch.values
+
+    def put(self, batch):
+        self.set_reals(batch.vrs, batch.values)
 
     def refresh(self):
         pass

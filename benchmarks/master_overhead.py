@@ -1,0 +1,152 @@
+"""What the co-simulation master and the FMI calls cost, apart from the models.
+
+    python benchmarks/master_overhead.py [SCENARIO] [--stop 0.3] [--repeat 3]
+
+Runs the scenario (default: the one `railcosim run` uses) ``--repeat`` times for
+``--stop`` simulated seconds with its own step, scheme, recorded signals and stop
+conditions (what ``railcosim.master.simulate`` runs), and prints medians of:
+
+* the CPU time of the whole run [s] (``time.process_time`` around set-up, steps and
+  clean-up) and of the communication steps alone (from the first observer call to the
+  last);
+* the time inside the models [s], two ways: the CPU time of every ``Component.do_step``
+  (``time.process_time`` around each fmi2DoStep, taken on the master's side: the models'
+  integration plus the few microseconds of the FMI call itself), and each FMU's own
+  ``diagnostics.model_time`` (``time.perf_counter`` around its integration, read at the
+  end of the run through ``Component.get_reals``, so the benchmark adds nothing to the
+  exchange).  The latter is wall-clock time: on a loaded machine (2 cores shared) it holds
+  the preemption too and can exceed the CPU time of the run, so the CPU figures below
+  subtract the former;
+* master + FMI [s]: the steps' CPU time - the doStep CPU time (the master's Python, fmpy,
+  the FMI export layer of the FMUs for get/set/state, state save/restore, the interface
+  iteration, recording), its share of the CPU time, and the share of the wall time
+  (the steps' wall time - ``diagnostics.model_time``);
+* trials per communication step (doStep calls per FMU; ``algorithm_stats["trials"]`` of
+  the implicit solve, one per step for the explicit schemes);
+* master + FMI per trial [us]: master + FMI / trials (CPU; the wall-clock figure beside).
+
+Only the public master API is used, so the same file measures an older commit (copy it into
+a worktree of that commit and run it with that worktree's environment).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+from railcosim.cli import DEFAULT_SCENARIO
+from railcosim.master import load_scenario, load_system
+from railcosim.master.component import Component
+from railcosim.master.execution import Execution
+from railcosim.master.observers import Observer, Recording, StopConditions, recorded_signals
+
+
+class StepClock(Observer):
+    """CPU and wall time [s] at the start and the end of the communication steps, and each
+    component's ``diagnostics.model_time`` [s] at both."""
+
+    def __init__(self, system):
+        self.vrs = {n: system.variable(n, "diagnostics.model_time").vr for n in system.names}
+        self.model0: dict[str, float] = {}
+        self.model1: dict[str, float] = {}
+
+    def _model_times(self, exchange) -> dict[str, float]:
+        return {n: float(exchange.components[n].get_reals([vr])[0])
+                for n, vr in self.vrs.items()}
+
+    def start(self, t, exchange):
+        self.model0 = self._model_times(exchange)
+        self.cpu0, self.wall0 = time.process_time(), time.perf_counter()
+
+    def finish(self, step, t, exchange):
+        self.cpu1, self.wall1 = time.process_time(), time.perf_counter()
+        self.model1 = self._model_times(exchange)
+
+
+@contextmanager
+def timed_do_steps():
+    """Within: the CPU time [s] of every ``Component.do_step`` summed in the yielded list's
+    only element (the class attribute wrapped, restored on exit)."""
+    total = [0.0]
+    original = Component.do_step
+
+    def do_step(self, t, h):
+        c0 = time.process_time()
+        try:
+            original(self, t, h)
+        finally:
+            total[0] += time.process_time() - c0
+
+    Component.do_step = do_step
+    try:
+        yield total
+    finally:
+        Component.do_step = original
+
+
+def measure(path: Path, stop: float) -> dict:
+    """One run of the scenario at ``path`` for ``stop`` [s] as ``simulate`` runs it."""
+    sc = load_scenario(path)
+    sc.simulation.stop_time = min(stop, sc.simulation.stop_time)
+    system = load_system(sc)        # builds missing FMUs (not timed)
+    out = Path(tempfile.mkdtemp(prefix="railcosim_overhead_"))
+    with timed_do_steps() as do_step_cpu:
+        cpu0 = time.process_time()
+        execution = Execution(system, sc.simulation)
+        clock = StepClock(system)
+        observers = [Recording(out / "results.csv", system,
+                               recorded_signals(system, sc.output.signals),
+                               sc.output.decimation),
+                     StopConditions(sc.simulation.stop_when, system), clock]
+        execution.run(observers)
+        cpu = time.process_time() - cpu0
+    if not execution.completed:
+        raise SystemExit(f"{path}: the run failed: {execution.error}")
+    model_wall = sum(clock.model1[n] - clock.model0[n] for n in system.names)
+    steps = execution.steps
+    trials = execution.stats().get("trials", steps)
+    step_cpu, step_wall = clock.cpu1 - clock.cpu0, clock.wall1 - clock.wall0
+    master_cpu, master_wall = step_cpu - do_step_cpu[0], step_wall - model_wall
+    return {"cpu": cpu, "step_cpu": step_cpu, "step_wall": step_wall,
+            "do_step_cpu": do_step_cpu[0], "model_wall": model_wall,
+            "master_cpu": master_cpu, "master_cpu_share": master_cpu / step_cpu,
+            "master_wall_share": master_wall / step_wall,
+            "trials": trials, "per_trial_cpu": master_cpu / trials,
+            "per_trial_wall": master_wall / trials,
+            "steps": steps, "h": sc.simulation.step, "algorithm": sc.simulation.algorithm}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenario", nargs="?", type=Path, default=DEFAULT_SCENARIO)
+    parser.add_argument("--stop", type=float, default=0.3, help="simulated seconds per run")
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    runs = [measure(args.scenario, args.stop) for _ in range(args.repeat)]
+
+    def med(key):
+        return statistics.median(r[key] for r in runs)
+
+    r0 = runs[0]
+    print(f"scenario {args.scenario.name}: {r0['algorithm']}, H = {r0['h']:g} s, "
+          f"{r0['steps']} steps of {args.stop:g} s, median of {args.repeat} runs")
+    print(f"  CPU time, whole run              {med('cpu'):7.3f} s "
+          f"(CPU real-time factor {r0['steps'] * r0['h'] / med('cpu'):.3f})")
+    print(f"  CPU time, communication steps    {med('step_cpu'):7.3f} s")
+    print(f"  CPU time in doStep (the models)  {med('do_step_cpu'):7.3f} s "
+          f"(their own clock, diagnostics.model_time: {med('model_wall'):.3f} s wall)")
+    print(f"  master + FMI, CPU                {med('master_cpu'):7.3f} s "
+          f"({100 * med('master_cpu_share'):.1f} % of the steps' CPU time; "
+          f"{100 * med('master_wall_share'):.1f} % of their wall time)")
+    print(f"  trials per communication step    {med('trials') / r0['steps']:7.3f} "
+          f"({med('trials'):.0f} doStep calls per FMU)")
+    print(f"  master + FMI per trial           {1e6 * med('per_trial_cpu'):7.1f} us CPU "
+          f"({1e6 * med('per_trial_wall'):.1f} us wall)")
+
+
+if __name__ == "__main__":
+    main()
