@@ -91,6 +91,7 @@ the pure cone of conicity 0.124, r0 = 0.445 m on a 300 mm rail crown (Mazilu 200
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 from typing import NamedTuple
@@ -168,15 +169,33 @@ def _hertz_of_k(k):
 
 
 def _solve_k(ratio):
-    """Axis ratio k = b/a of the ellipse for a curvature ratio >= 1 (bisection in ln k)."""
+    """Axis ratio k = b/a of the ellipse for a curvature ratio >= 1 (bisection in ln k).
+
+    64 halvings at most; it stops at the first one that leaves the bracket as it was (lo and
+    hi adjacent doubles): every later one would repeat it, so the result is that of all 64.
+    """
     lo = np.full(ratio.shape, math.log(1e-12))
     hi = np.zeros(ratio.shape)
     for _ in range(64):  # the ratio decreases with k
         mid = 0.5 * (lo + hi)
         too_elongated = _hertz_of_k(np.exp(mid))[0] > ratio
-        lo = np.where(too_elongated, mid, lo)
-        hi = np.where(too_elongated, hi, mid)
+        new_lo = np.where(too_elongated, mid, lo)
+        new_hi = np.where(too_elongated, hi, mid)
+        if np.array_equal(new_lo, lo) and np.array_equal(new_hi, hi):
+            break
+        lo, hi = new_lo, new_hi
     return np.exp(0.5 * (lo + hi))
+
+
+@functools.lru_cache(maxsize=256)
+def _exact_mnr(ratio: float):
+    """Exact Hertz m, n, r of one curvature ratio (a float), remembered: a model's set-up
+    solves the same few ratios (its tread and flange) every time it is built."""
+    out = _hertz_of_k(_solve_k(np.float64(ratio)))[1:]
+    for v in out:
+        if isinstance(v, np.ndarray):
+            v.setflags(write=False)
+    return out
 
 
 def hertz_coefficients(theta):
@@ -273,6 +292,8 @@ def _hertz_mnr(A, B, exact):
     """Hertz m, n, r of curvature sums A, B: exact solve, or the import-time table."""
     ratio = np.maximum(A, B) / np.minimum(A, B)
     if exact:
+        if np.ndim(ratio) == 0 and type(ratio) is np.float64:
+            return _exact_mnr(float(ratio))
         return _hertz_of_k(_solve_k(ratio))[1:]
     return np.exp(_HERTZ(np.log(ratio)))
 
