@@ -41,3 +41,111 @@ def test_linearisation_gives_the_oscillator_frequencies():
     expected = np.sqrt(np.linalg.eigvalsh(np.array([[3.0, -2.0], [-2.0, 3.0]])))
     assert np.allclose(lam[::2], expected, rtol=1e-6)
     assert abs(oscillatory_modes(jac, min_frequency=0.01)[0].real) < 1e-6
+
+
+def adder_chain(order: list[str]) -> Scenario:
+    """ramp -> a1 -> a2 -> a3 (offsets 1, 2, 3), the simulation order given."""
+    return Scenario.from_dict({
+        "simulation": {"stop_time": 1.0, "step": 0.1, "order": order},
+        "components": {"ramp": {"fmu": "Ramp", "parameters": {"slope": 2.0}},
+                       **{f"a{k}": {"fmu": "Adder", "parameters": {"offset": float(k)}}
+                          for k in (1, 2, 3)}},
+        "connections": [{"from": "ramp.y", "to": "a1.u"}, {"from": "a1.y", "to": "a2.u"},
+                        {"from": "a2.y", "to": "a3.u"}],
+    }, name="adders")
+
+
+class _Counted:
+    """Counts the ``outputs`` calls of every model of an assembly, by component."""
+
+    def __init__(self, asm: Assembly):
+        self.calls = {n: 0 for n in asm.names}
+        for name, model in zip(asm.names, asm.models):
+            model.outputs = self._wrap(name, model.outputs)
+
+    def _wrap(self, name, outputs):
+        def counted(t, x, u):
+            self.calls[name] += 1
+            return outputs(t, x, u)
+        return counted
+
+
+def test_a_chain_against_the_order_settles_with_one_evaluation_per_model():
+    # the simulation order runs against the chain: the old rounds needed 4 x 4 visits
+    asm = Assembly.from_scenario(adder_chain(["a3", "a2", "a1", "ramp"]))
+    counted = _Counted(asm)
+    us, ys = asm.inputs_outputs(0.5, asm.initial_state())
+    assert [float(y[0]) for y in ys] == [1.0, 2.0, 4.0, 7.0]   # 2 * 0.5 + 1, + 2, + 3
+    assert [float(u[0]) for u in us[1:]] == [1.0, 2.0, 4.0]
+    assert counted.calls == {"ramp": 1, "a1": 1, "a2": 1, "a3": 1}
+
+
+def test_an_algebraic_loop_falls_back_to_rounds():
+    sc = Scenario.from_dict({
+        "simulation": {"stop_time": 1.0, "step": 0.1},
+        "components": {"a": {"fmu": "Adder", "parameters": {"offset": 1.0}},
+                       "b": {"fmu": "Adder", "parameters": {"offset": 2.0}}},
+        "connections": [{"from": "a.y", "to": "b.u"}, {"from": "b.y", "to": "a.u"}],
+    }, name="loop")
+    us, ys = Assembly.from_scenario(sc).inputs_outputs(0.0, np.zeros(0))
+    # two rounds (as many as models) of a then b from u = 0: a 1, b 3, a 4, b 6
+    assert [float(u[0]) for u in us] == [3.0, 4.0]
+    assert [float(y[0]) for y in ys] == [4.0, 6.0]
+
+
+def _default():
+    from railcosim.cli import DEFAULT_SCENARIO
+    from railcosim.master import load_scenario
+    return Assembly.from_scenario(load_scenario(DEFAULT_SCENARIO))
+
+
+def test_the_default_scenario_evaluates_the_track_once_per_right_hand_side():
+    """The bogie's motion settles the track's rails, the rails its forces: bogie, track,
+    bogie (the track's outputs at the final forces only when every output is asked for)."""
+    asm = _default()
+    rng = np.random.default_rng(0)
+    x = asm.initial_state() + 1e-5 * rng.standard_normal(asm.n_states)
+    counted = _Counted(asm)
+    d = asm.rhs(0.2, x)
+    assert counted.calls == {"bogie": 2, "track": 1}
+    us, ys = asm.inputs_outputs(0.2, x)
+    assert counted.calls == {"bogie": 4, "track": 3}
+    # the right-hand side is the models' derivatives at the settled inputs, and every
+    # output is that of the model at its settled inputs
+    expected = np.concatenate([m.derivatives(0.2, x[sl], u)
+                               for m, sl, u in zip(asm.models, asm.slices, us)])
+    assert np.array_equal(d, expected)
+    for m, sl, u, y in zip(asm.models, asm.slices, us, ys):
+        assert np.array_equal(y, m.outputs(0.2, x[sl], u))
+
+
+def test_the_jacobians_reuse_of_evaluations_is_exact():
+    """A column leaves the other models' evaluations as they were: reusing them gives the
+    same numbers as the plain central differences of rhs."""
+    from railcosim.master import load_scenario
+
+    for asm in (_default(), Assembly.from_scenario(load_scenario("messouci_fig4.toml"))):
+        x = asm.initial_state()
+        jac = asm.jacobian(x)
+        plain = np.zeros_like(jac)
+        for k in range(len(x)):
+            h = 1e-7 * max(abs(x[k]), 1.0) if abs(x[k]) > 1e-3 else 1e-8
+            xp, xm = x.copy(), x.copy()
+            xp[k] += h
+            xm[k] -= h
+            plain[:, k] = (asm.rhs(0.0, xp) - asm.rhs(0.0, xm)) / (2 * h)
+        assert np.array_equal(jac, plain)
+        assert np.abs(jac).max() > 0.0
+
+
+def test_the_remembered_hertz_solve_is_the_solve():
+    """The set-up's exact Hertz solve of one curvature ratio, remembered per process, gives
+    the numbers of the same solve on an array."""
+    from railcosim.fmus.common.contact import contact_data
+
+    A, B = np.array([1.1, 0.9, 3.0]), np.array([1.7, 0.9, 0.02])
+    together = np.array(contact_data(A, B, exact=True), dtype=float)
+    for k in range(3):
+        for _ in range(2):   # the second time from the cache
+            one = np.array(contact_data(float(A[k]), float(B[k]), exact=True), dtype=float)
+            assert np.array_equal(one, together[:, k])
