@@ -1,0 +1,145 @@
+"""The FMI traffic of the master (issue 13, item 4, "lean FMI traffic"): on every trial step
+each component gets one set of its connected inputs, each once, and one get of its
+connected outputs only; the recorded signals and the stop conditions are fetched through
+their ``Exchange.probe`` at the communication points, on their own cadence; what a probe
+reads is the accepted step (no input set after it), whatever the algorithm; the direct C
+calls on preallocated buffers (``Component.get``/``put``) fail as fmpy's calls do.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from railcosim.master import Results, Scenario, load_system, simulate
+from railcosim.master.component import Component, description_for
+from railcosim.master.errors import ComponentError
+from railcosim.master.execution import Execution
+from railcosim.master.observers import Observer, Recording, StopConditions, recorded_signals
+
+#: the stiff two-mass oscillator of tests/test_implicit.py [kg, N/m, m]
+M1 = {"mass": 1.0, "stiffness": 1.0, "x0": 1.0}
+M2 = {"mass": 1.0, "stiffness": 4.0, "x0": 1.0, "coupling_stiffness": 1e4}
+
+
+def two_masses(algorithm: str, step: float, stop: float, force_back: bool = True,
+               m2: dict | None = None, **simulation) -> Scenario:
+    """Mass 1 drives mass 2 through x and v; with ``force_back`` the coupling force acts
+    back on mass 1 (a loop: the implicit solve iterates it), else m2.force is an output no
+    input reads."""
+    connections = [{"from": "m1.x", "to": "m2.x_other"}, {"from": "m1.v", "to": "m2.v_other"}]
+    if force_back:
+        connections.append({"from": "m2.force", "to": "m1.force"})
+    return Scenario.from_dict({
+        "simulation": {"stop_time": stop, "step": step, "algorithm": algorithm,
+                       "solver_step": 1e-3, **simulation},
+        "components": {"m1": {"fmu": "OscillatorMass", "parameters": M1},
+                       "m2": {"fmu": "OscillatorCoupling", "parameters": m2 or M2}},
+        "connections": connections,
+    }, name="two_masses")
+
+
+class _Marker(Observer):
+    """First in the observer list: flags the communication steps (from the first observer
+    call to the last), so that the set-up's exchanges are not counted."""
+
+    def __init__(self, calls: list):
+        self.calls = calls
+
+    def start(self, t, exchange):
+        self.calls.append("start")
+
+    def finish(self, step, t, exchange):
+        self.calls.append("finish")
+
+
+def test_a_trial_sets_each_input_once_and_gets_only_the_connected_outputs(
+        fmu_dir, run_dir, monkeypatch):
+    """Implicit solve on the stiff loop, every output recorded every 4th step and a stop
+    condition on m2.x, which no input reads: per trial one set per component with each of
+    its connected inputs once and one get of its connected outputs; m2.x is fetched once
+    per recorded row and once per step for the stop condition, never in a trial."""
+    sc = two_masses("implicit", 0.01, 0.2, stop_when=["m2.x > 100"])
+    system = load_system(sc, fmu_dir)
+    calls: list = []
+    get, put = Component.get, Component.put
+
+    def counted_get(self, batch):
+        calls.append(("get", self.name, tuple(batch.vrs)))
+        return get(self, batch)
+
+    def counted_put(self, batch):
+        calls.append(("put", self.name, tuple(batch.vrs)))
+        put(self, batch)
+
+    monkeypatch.setattr(Component, "get", counted_get)
+    monkeypatch.setattr(Component, "put", counted_put)
+    execution = Execution(system, sc.simulation)
+    decimation = 4
+    observers = [_Marker(calls),
+                 Recording(run_dir / "results.csv", system, recorded_signals(system, None),
+                           decimation),
+                 StopConditions(sc.simulation.stop_when, system)]
+    execution.run(observers)
+    assert execution.completed, execution.error
+    steps, trials = execution.steps, execution.stats()["trials"]
+    assert steps == 20 and trials > steps             # the loop is iterated
+    during = calls[calls.index("start") + 1:calls.index("finish")]
+
+    def vrs(comp, names):
+        return tuple(system.variable(comp, n).vr for n in names)
+
+    connected_in = {"m1": vrs("m1", ["force"]), "m2": vrs("m2", ["x_other", "v_other"])}
+    connected_out = {"m1": vrs("m1", ["x", "v"]), "m2": vrs("m2", ["force"])}
+    m2_x = vrs("m2", ["x"])
+    puts = [(c, v) for kind, c, v in during if kind == "put"]
+    gets = [(c, v) for kind, c, v in during if kind == "get"]
+    for comp in ("m1", "m2"):
+        mine = [v for c, v in puts if c == comp]
+        assert len(mine) == trials and set(mine) == {connected_in[comp]}
+        assert len(set(connected_in[comp])) == len(connected_in[comp])   # each input once
+        assert [v for c, v in gets if c == comp and v != m2_x] == [connected_out[comp]] * trials
+    rows = 1 + steps // decimation                    # the start row and every 4th step
+    assert gets.count(("m2", m2_x)) == rows + steps
+    assert len(Results.from_csv(run_dir / "results.csv")) == rows
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
+def test_recorded_outputs_are_those_of_the_accepted_step(fmu_dir, run_dir, algorithm):
+    """m2.force = kc (x2 - x_other) is fed through from m2's input and read by no input, so
+    the recording fetches it.  It must be the force of m2's step end with the input that
+    step had at its end: constant extrapolation (coupling_order 0) of x1 at the step's
+    start under Jacobi, x1 at the step's end under Gauss-Seidel (m1 steps first), not the
+    force with an input set after the step."""
+    kc = 100.0                                        # [N/m]
+    sc = two_masses(algorithm, 0.01, 0.3, force_back=False, coupling_order=0,
+                    m2={**M2, "coupling_stiffness": kc, "x0": 0.5})
+    res = simulate(sc, run_dir, fmu_dir=fmu_dir).results
+    x1, x2, force = res["m1.x"], res["m2.x"], res["m2.force"]
+    held = x1[:-1] if algorithm == "jacobi" else x1[1:]
+    np.testing.assert_allclose(force[1:], kc * (x2[1:] - held), rtol=0, atol=1e-8)
+    assert force[0] == pytest.approx(kc * (x2[0] - x1[0]), abs=1e-8)
+    assert np.max(np.abs(np.diff(x1))) > 1e-3        # the input changes between the rows
+
+
+def test_direct_calls_fail_like_fmpy_calls_naming_the_input(fmu_dir):
+    """A non-finite input through ``Component.put`` (fmi2SetReal on the preallocated
+    buffer) is refused by the FMU and raised as a ComponentError with its message; the
+    buffered get returns the outputs and ``get_reals`` agrees with it."""
+    comp = Component("m2_nan", description_for(fmu_dir / "OscillatorCoupling.fmu"))
+    variables = comp.description.variables
+    try:
+        comp.instantiate(0.0)
+        comp.set_parameters(M2)
+        comp.exit_initialization()
+        comp.do_step(0.0, 1e-3)
+        out = comp.batch([variables["force"].vr, variables["x"].vr])
+        assert list(comp.get(out)) == comp.get_reals(out.vrs)
+        inputs = comp.batch([variables["x_other"].vr])
+        inputs.values[:] = [float("nan")]
+        with pytest.raises(ComponentError) as err:
+            comp.put(inputs)
+        assert "fmi2SetReal" in str(err.value) and "m2_nan" in str(err.value)
+        assert "input 'x_other' = nan is not finite" in str(err.value)
+    finally:
+        comp.close()
