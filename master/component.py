@@ -5,10 +5,11 @@ references, offers one batched get and one batched set of Reals per call, saves 
 restores the FMU state, and turns every failed FMI call into a ``ComponentError`` naming
 the instance, the time and the FMU's last messages.
 
-The calls of every trial step (``get``/``put`` of a ``RealBatch``, ``do_step``,
-``set_state``) go straight to the FMU's C functions, their argument types declared here,
-with value references and values in C arrays allocated once per batch: fmpy's Python
-wrappers build both arrays and a list on every call (about 6 us a call, issue 13).
+The calls of every trial and communication step (``get``/``put`` of a ``RealBatch``,
+``do_step``, ``get_state``/``set_state``/``free_state``) go straight to the FMU's C
+functions, their argument types declared here, with value references and values in C
+arrays allocated once per batch: fmpy's Python wrappers build both arrays and a list on
+every call (about 6 us a call, issue 13).
 """
 
 from __future__ import annotations
@@ -98,7 +99,9 @@ _DIRECT = {
     "fmi2GetReal": [fmi2Component, POINTER(fmi2ValueReference), c_size_t, POINTER(fmi2Real)],
     "fmi2SetReal": [fmi2Component, POINTER(fmi2ValueReference), c_size_t, POINTER(fmi2Real)],
     "fmi2DoStep": [fmi2Component, fmi2Real, fmi2Real, fmi2Boolean],
+    "fmi2GetFMUstate": [fmi2Component, POINTER(fmi2FMUstate)],
     "fmi2SetFMUstate": [fmi2Component, fmi2FMUstate],
+    "fmi2FreeFMUstate": [fmi2Component, POINTER(fmi2FMUstate)],
 }
 #: the worst status a call may return and still count as done (fmpy's rule)
 _FMI2_WARNING = 1
@@ -294,14 +297,19 @@ class Component:
             self._call("fmi2SetReal", self._fmu.setReal, vrs, list(values))
 
     def get_state(self):
-        return self._call("fmi2GetFMUstate", self._fmu.getFMUstate)
+        """A new FMU state (fmi2GetFMUstate); ``free_state`` releases it."""
+        state = fmi2FMUstate()
+        self._check("fmi2GetFMUstate", self._direct["fmi2GetFMUstate"](
+            self._fmu.component, byref(state)))
+        return state
 
     def set_state(self, state) -> None:
         self._check("fmi2SetFMUstate", self._direct["fmi2SetFMUstate"](
             self._fmu.component, state))
 
     def free_state(self, state) -> None:
-        self._call("fmi2FreeFMUstate", self._fmu.freeFMUstate, state)
+        self._check("fmi2FreeFMUstate", self._direct["fmi2FreeFMUstate"](
+            self._fmu.component, byref(state)))
 
     def close(self) -> None:
         """Terminate (if possible) and free the instance; never raises."""

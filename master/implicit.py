@@ -71,6 +71,7 @@ class ImplicitInterface:
         units = [system.variable(c.target, c.input).unit for c in lagged]
         self._atol = np.array([rtol * TYPICAL.get(u, 1.0) for u in units])
         self.jacobian: np.ndarray | None = None
+        self._update = np.empty((self.n, self.n))     # Broyden's update, reused
         self._singular = False
         self._jacobian_step = 0.0
         self.halvings = 0
@@ -213,9 +214,13 @@ class ImplicitInterface:
         return self._trial(states, t, h, w)
 
     def _broyden(self, dw: np.ndarray, dr: np.ndarray) -> None:
+        """Broyden's rank-one update J += (dr - J dw) dw^T / (dw^T dw), in place (the same
+        operations as ``np.outer(...) / denom`` without its temporaries)."""
         denom = float(dw @ dw)
         if denom > 0:
-            self.jacobian += np.outer(dr - self.jacobian @ dw, dw) / denom
+            update = np.multiply.outer(dr - self.jacobian @ dw, dw, out=self._update)
+            update /= denom
+            self.jacobian += update
 
 
 def _within(r: np.ndarray, tol: np.ndarray) -> bool:
