@@ -292,7 +292,9 @@ class Assembly:
             finals = [(i, np.ones(deps[i].shape[1], dtype=bool)) for i in self.order
                       if not last.get(i, False)]
             plan = (incoming, steps, finals)
-        self._plan_cache = (key, plan)
+        # the models held with the plan: their ids in the key stay theirs while it is cached
+        self._plan_cache = (key, plan, tuple(self.models))
+        self._defaults = [m.default_inputs() for m in self.models]
         return plan
 
     def _apply(self, i: int, x_i: np.ndarray, u: np.ndarray, ys: list, incoming) -> None:
@@ -313,7 +315,7 @@ class Assembly:
             return self._settle_rounds(t, x)
         incoming, steps, finals = plan
         n = len(self.models)
-        us = [m.default_inputs() for m in self.models]
+        us = [u.copy() for u in self._defaults]
         ys: list = [None] * n
         used: list = [None] * n
         for slot, (i, ok) in enumerate(steps + finals if full else steps):
