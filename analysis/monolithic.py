@@ -2,11 +2,14 @@
 
 A scenario's components are instantiated as their plain-Python models (no FMU, no
 pythonfmu): the model class of a railcosim FMU is found from ``railcosim.master.build``.  The
-connections are applied algebraically: within one right-hand-side evaluation the outputs
-are computed component by component in the scenario's order, as many rounds as there are
-components, so every chain of direct feedthrough settles (as the master's initial exchange
-does).  The result is one state vector, one ``rhs(t, x)`` and the equilibrium ``x0``; its
-linearisation is ``railcosim.analysis.stability``.
+connections are applied algebraically: within one right-hand-side evaluation the models'
+outputs are computed in an order found from their declared direct feed-through
+(``Model.output_dependencies``), each evaluation only where it settles outputs another model
+reads, so that every chain of direct feedthrough settles (as the master's initial exchange
+does) with the fewest evaluations (on the default scenario bogie, track, bogie); an algebraic
+loop falls back to as many rounds over the scenario's order as there are components.  The
+result is one state vector, one ``rhs(t, x)`` and the equilibrium ``x0``; its linearisation is
+``railcosim.analysis.stability``.
 
 The parameter bindings are the master's (``railcosim.master.system.parameter_bindings``):
 a parameter of a model that a connected model computes (``Model.calculated_parameters``,
