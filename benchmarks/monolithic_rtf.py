@@ -117,7 +117,7 @@ def run_case(stop: float, repeat: int) -> dict:
                    us_timed_total=1e6 * total / n)
     for key, name in (("default", DEFAULT_SCENARIO), ("messouci_fig4", MESSOUCI)):
         sc = load_scenario(name)
-        setup, asm = _cpu(lambda: Assembly.from_scenario(sc), repeat)
+        setup, asm = _cpu(lambda sc=sc: Assembly.from_scenario(sc), repeat)
         jac, _ = _cpu(asm.jacobian, repeat)
         out[key] = {"setup_cpu": setup, "jacobian_cpu": jac, "n_states": asm.n_states}
     return out
