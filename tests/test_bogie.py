@@ -189,3 +189,20 @@ def test_the_bogie_has_no_mean_states_and_its_mean_is_the_discrete_state():
     np.testing.assert_array_equal(m.outputs(5e-3, x, u), after)
     # the distance run is |track position| run: 4 ms at 66.22 m/s
     assert m.discrete_state()["y_over_q_mean"]["s"][-1] == pytest.approx(4e-3 * m.speed)
+
+
+def test_derivatives_reuse_the_accelerations_of_outputs_at_the_same_point():
+    """``outputs`` keeps its accelerations for ``derivatives`` at the exact same (t, x, u)
+    (the monolithic right-hand side asks for both): bitwise what a fresh model computes, and
+    a different input is not served from the kept point."""
+    rng = np.random.default_rng(3)
+    m, fresh = Y32BogieModel({"contact.profile": "linearised"}), Y32BogieModel(
+        {"contact.profile": "linearised"})
+    x = m.initial_state() + 1e-4 * rng.standard_normal(m.n_states)
+    u = m.default_inputs() + 1e-4 * rng.standard_normal(len(m.input_specs))
+    m.outputs(0.1, x, u)
+    np.testing.assert_array_equal(m.derivatives(0.1, x, u), fresh.derivatives(0.1, x, u))
+    u2 = u.copy()
+    u2[0] += 1e-3
+    np.testing.assert_array_equal(m.derivatives(0.1, x, u2), fresh.derivatives(0.1, x, u2))
+    np.testing.assert_array_equal(m.derivatives(0.2, x, u), fresh.derivatives(0.2, x, u))

@@ -105,6 +105,7 @@ class BogieModel(Model):
         self._y_over_q_mean = SlidingMean(p["derailment.y_over_q_length"], 2 * nw)
         self._mean_position = 0.0
         self._last_point = None
+        self._acc_key = None      # (t, x, u, accelerations) of the last outputs call
         self._friction_law = p["contact.friction_law"]
         self.contact = WheelRailContact(p, nw)
         self.io = BogieInterface(nw)
@@ -542,7 +543,12 @@ class BogieModel(Model):
         return acc, wheel, forces, (speed, position, mu)
 
     def derivatives(self, t, x, u):
-        acc, _, _, _ = self._evaluate(t, x, u, diagnostics=False)
+        key = self._acc_key
+        if key is not None and key[0] == t and np.array_equal(key[1], x) \
+                and np.array_equal(key[2], u):
+            acc = key[3]       # the accelerations ``outputs`` just computed at this point
+        else:
+            acc, _, _, _ = self._evaluate(t, x, u, diagnostics=False)
         return np.concatenate((x[self.n_q:2 * self.n_q], acc))
 
     def _distance_run(self, position: float) -> float:
@@ -557,6 +563,9 @@ class BogieModel(Model):
         position = motion[1]
         self._last_point = (t, x.copy(), np.array(u, dtype=float), position,
                             wheel.y_over_q.copy())
+        # the derivatives at this very point need the same accelerations (the monolithic
+        # right-hand side asks for both): kept, keyed on the exact (t, x, u)
+        self._acc_key = (t, self._last_point[1], self._last_point[2], acc)
         # the sliding mean with the present point as its newest sample (not yet accepted)
         mean = self._y_over_q_mean.mean_with(self._distance_run(position), wheel.y_over_q)
         wheel.y_over_q_mean = mean
