@@ -228,3 +228,18 @@ def test_fig5_common_point_on_a_coarse_grid(fig5_branches):
     at = FIG5_C_PHI.index(ms.PAPER_COMMON_POINT[0])
     np.testing.assert_allclose([ours[ge][at] for ge in FIG5_CONICITIES],
                                ms.PAPER_COMMON_POINT[1], rtol=0.15)
+
+
+def test_lateral_group_is_decoupled_as_eq_28_has_it(fig4):
+    """With each wheelset's spins as half sum and half difference, the lateral group (25
+    positions: y, roll, yaw of body, frames and wheelsets, the 4 spin differences) and the
+    vertical and longitudinal group decouple at the centred state (Messouci, eq 28):
+    measured cross blocks ~1e-15 absolute."""
+    from railcosim.analysis.papers import messouci_assembled as ma
+
+    asm = _assembly(fig4, 60.0)
+    g = ma.lateral_group(asm, asm.jacobian())
+    positions = [q for q, k in zip(g["names"], g["lateral"]) if k and not q.endswith(
+        ("rate", ".vy"))]
+    assert len(positions) == 25 and sum(q.endswith("spin_difference") for q in positions) == 4
+    assert g["cross_rel"] < 1e-12

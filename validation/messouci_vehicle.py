@@ -116,12 +116,8 @@ def compute(workers: int | None = None, cosim_dir: Path | None = None,
     cosim = [done[("cosim", c)] for c, _ in COSIM if ("cosim", c) in done
              and not isinstance(done[("cosim", c)], Exception)]
     return {"cases": cases, "terms": terms, "cosim": cosim, "failures": failed,
-            "states": state_count(), "speeds_m_s": list(SPEEDS),
+            "speeds_m_s": list(SPEEDS),
             "wall_s": time.perf_counter() - t0}
-
-
-#: Position coordinates of Messouci's lateral group (section 4.3) by their name's ending.
-LATERAL = (".y", ".roll", ".yaw", ".spin")
 
 
 def state_count() -> dict:
@@ -130,13 +126,16 @@ def state_count() -> dict:
     train's travel), by name."""
     from railcosim.analysis.monolithic import Assembly
 
-    asm = Assembly.from_scenario(ma.scenario(P))
+    asm = Assembly.from_scenario(ma.scenario(P), {"body": {"initial.speed": 60.0}})
     pos = [f"{n}.{m.state_specs[i].name}" for n, m in zip(asm.names, asm.models)
            for i in m.states_of_kind("position", "spin", "travel")]
-    lateral = [q for q in pos if q.endswith(LATERAL)]
-    return {"states": int(asm.n_states), "positions": len(pos), "lateral": len(lateral),
-            "wheelset_roll": sum(q.endswith("wheelset.roll") for q in lateral),
-            "others": sorted({q.rsplit(".", 1)[-1] for q in pos if q not in lateral})}
+    group = ma.lateral_group(asm, asm.jacobian())
+    lat = [q for q, k in zip(group["names"], group["lateral"])
+           if k and not q.endswith(("rate", ".vy"))]
+    return {"states": int(asm.n_states), "positions": len(pos), "lateral": len(lat),
+            "wheelset_roll": sum(q.endswith("wheelset.roll") for q in lat),
+            "spin_differences": sum(q.endswith("spin_difference") for q in lat),
+            "cross_abs": group["cross_abs"], "cross_rel": group["cross_rel"]}
 
 
 def _slim(r: dict) -> dict:
@@ -182,15 +181,18 @@ def _ours(c, key):
     return math.nan if c["ours"] is None else c["ours"][key]
 
 
-def _states_text(n: dict | None) -> str:
-    if not n:
-        return ""
+def _states_text(n: dict) -> str:
     return (f"The assembled vehicle has {n['states']} states, {n['positions']} of them "
-            f"positions: {n['lateral']} in Messouci's lateral group (the y, roll and yaw of "
-            "the body, the frames and the wheelsets, and the eight wheel spins: the paper's "
-            f"25 and the {n['wheelset_roll']} wheelset rolls, which its eq 2 makes "
-            f"kinematic), the others ({', '.join(n['others'])}) in the vertical and "
-            "longitudinal group that the paper decouples (eq 28), here solved with it. ")
+            f"positions. With each wheelset's two spins written as their half sum and half "
+            f"difference (`messouci_assembled.lateral_group`), {n['lateral']} positions form "
+            "Messouci's lateral group: the y, roll and yaw of the body, the frames and the "
+            f"wheelsets and the {n['spin_differences']} spin differences (the paper's 25 "
+            f"coordinates hold the 4 spin sums instead of our {n['wheelset_roll']} wheelset "
+            "rolls, which its eq 2 makes kinematic; the sums belong with x, z and pitch), and "
+            "at the centred state it is decoupled from the vertical and longitudinal group "
+            "as the paper's eq 28 has it: the cross blocks of the Jacobian are at most "
+            f"{n['cross_abs']:.1e} in absolute value ({n['cross_rel']:.0e} of its largest "
+            "entry; 60 m/s). ")
 
 
 def markdown(res: dict) -> str:
@@ -205,7 +207,7 @@ def markdown(res: dict) -> str:
            f"Our speed grid: {SPEEDS[0]:g}-{SPEEDS[-1]:g} m/s ({len(SPEEDS)} speeds, the car "
            "body's limit 300 m/s), each crossing refined to 1e-4 m/s; the paper's: 80 "
            f"geometric speeds {PAPER_SPEEDS[0]:g}-{PAPER_SPEEDS[-1]:g} m/s. "
-           + _states_text(res.get("states") or state_count()) +
+           + _states_text(state_count()) +
            "Our model has what the paper's lateral group leaves out: the wheelsets' vertical "
            "and roll on "
            "their Hertz contacts (the paper: kinematic, eqs 2-3), the longitudinal group "

@@ -212,3 +212,38 @@ def cosimulate_point(scenario_name: str, stop: float, out_dir) -> dict:
     out["time_s"] = res.time.tolist()
     out["lateral_m"] = res["bogie1.axle1.wheelset.lateral"].tolist()
     return out
+
+
+def lateral_group(asm, jac) -> dict:
+    """Messouci's lateral group in our assembled vehicle (Messouci, eq 28, section 4.3).
+
+    The states are transformed so that each wheelset's two spins become their half sum
+    (the longitudinal group: both wheels alike) and half difference (the lateral group);
+    the lateral group is then every y, roll, yaw (and the car body's vy) with its rate and
+    the spin differences with theirs.  Returns the transformation T (columns: the new
+    coordinates in the old), the boolean mask of the lateral group in the new coordinates,
+    their names, and the coupling between the groups: the largest |entry| of the cross
+    blocks of T^-1 J T, absolute [1/s or 1/s^2] and relative to the largest entry."""
+    import numpy as np
+
+    names = [f"{n}.{s.name}" for n, m in zip(asm.names, asm.models) for s in m.state_specs]
+    n = len(names)
+    t = np.eye(n)
+    new = list(names)
+    lateral = np.array([q.replace("_rate", "").endswith((".y", ".roll", ".yaw", ".vy"))
+                        for q in names])
+    for i, q in enumerate(names):
+        if ".left.spin" in q:
+            j = names.index(q.replace(".left.", ".right."))
+            t[:, i] = 0.0
+            t[:, j] = 0.0
+            t[i, i] = t[j, i] = 0.5          # half sum
+            t[i, j], t[j, j] = 0.5, -0.5     # half difference
+            new[i] = q.replace(".left.spin", ".spin_sum")
+            new[j] = q.replace(".left.spin", ".spin_difference")
+            lateral[j] = True
+    jt = np.linalg.solve(t, jac @ t)
+    cross = max(float(np.abs(jt[np.ix_(lateral, ~lateral)]).max()),
+                float(np.abs(jt[np.ix_(~lateral, lateral)]).max()))
+    return {"transform": t, "lateral": lateral, "names": new, "cross_abs": cross,
+            "cross_rel": cross / float(np.abs(jt).max())}
