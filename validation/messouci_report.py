@@ -1276,6 +1276,15 @@ def validation_section(report: str) -> str:
            "numbers and trends are compared, none is read off a figure.", "",
            "### The paper's equations against the paper's statements", "",
            _block(report, "## Summary"), ""]
+    out += ["### Each figure's conditions and our curves (the paper's equations)", ""]
+    for line in report.splitlines():
+        if line.startswith(("## Fig", "## Free wheels")):
+            block = _block(report, line)
+            paragraphs = [b for b in block.split("\n\n") if b.strip()]
+            images = [b for b in paragraphs if b.startswith("![")]
+            out += [f"**{line[3:]}.** {paragraphs[0]}", ""] + [i + "\n" for i in images]
+    out += ["### Not checkable from the extracted text", "",
+            _block(report, "## Not checkable from the extracted text"), ""]
     if "## Our FMU models beside the paper's equations" in report:
         ours = _block(report, "## Our FMU models beside the paper's equations")
         intro = ours[ours.index("The third column adds"):]
