@@ -64,14 +64,10 @@ def crit(p: ms.MessouciVehicle, model: str = "full", speeds=SPEEDS) -> ms.Critic
 
 def fnum(v, fmt="{:.3g}"):
     """A speed for the tables: nan = stable at the grid's lowest speed, inf = stable to its
-    highest."""
-    if v is None:
-        return "-"
-    if isinstance(v, float) and math.isnan(v):
-        return f"< {SPEEDS[0]:g}"
-    if isinstance(v, float) and math.isinf(v):
-        return f"> {SPEEDS[-1]:g}"
-    return fmt.format(v)
+    highest (``messouci_vehicle.speed_text`` on this report's grid)."""
+    from messouci_vehicle import speed_text   # validation/ is on sys.path (this folder)
+
+    return speed_text(v, SPEEDS[0], SPEEDS[-1], fmt)
 
 
 def jnum(v):

@@ -144,14 +144,20 @@ def _slim(r: dict) -> dict:
 
 
 # --------------------------------------------------------------------------- markdown
-def _v(x, lowest=SPEEDS[0], highest=SPEEDS[-1]) -> str:
+def speed_text(x, lowest: float, highest: float, fmt: str = "{:.3g}") -> str:
+    """A critical speed [m/s] for a table: nan = stable already at the grid's lowest speed
+    ("< lowest"), inf = stable to its highest ("> highest"), None = "-"."""
     if x is None:
         return "-"
     if isinstance(x, float) and math.isnan(x):
         return f"< {lowest:g}"
     if isinstance(x, float) and math.isinf(x):
         return f"> {highest:g}"
-    return f"{x:.3g}"
+    return fmt.format(x)
+
+
+def _v(x, lowest=SPEEDS[0], highest=SPEEDS[-1]) -> str:
+    return speed_text(x, lowest, highest)
 
 
 def _stable_range(first, second, stable_at_lowest) -> bool:
