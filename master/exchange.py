@@ -81,7 +81,7 @@ class Exchange:
         """The input buffer of ``name`` filled from the value table (ordered as
         ``write_inputs[name]``); ``send(name)`` sets what it holds."""
         batch = self._writes[name]
-        batch.values[:] = self.values[self.write_from[name]]
+        np.take(self.values, self.write_from[name], out=batch.values)   # no temporary
         return batch.values
 
     def send(self, name: str) -> None:

@@ -198,7 +198,6 @@ class ImplicitInterface:
     def _tol(self, w: np.ndarray) -> np.ndarray:
         return self.rtol * np.maximum(np.abs(w), self._scale) + self._atol
 
-
     def _build_jacobian(self, states, t, h, w, r) -> np.ndarray:
         """Finite-difference Jacobian of the residual, one trial per lagged input; ends with
         a trial at ``w`` again so the components hold that step, whose residual it returns."""
