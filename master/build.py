@@ -37,6 +37,7 @@ import subprocess
 import sys
 import sysconfig
 import tempfile
+import time
 import warnings
 import zipfile
 from dataclasses import dataclass
@@ -369,8 +370,9 @@ def build_one(spec: FmuSpec, dest: Path, force: bool = False) -> tuple[Path, boo
 
 
 def build(names: list[str] | None = None, dest: Path | None = None, force: bool = False,
-          specs: dict[str, FmuSpec] | None = None, log=print) -> list[Path]:
-    """Build the named FMUs (all product FMUs by default); return their paths."""
+          specs: dict[str, FmuSpec] | None = None, log=print, warm: bool = True) -> list[Path]:
+    """Build the named FMUs (all product FMUs by default); return their paths.  With
+    ``warm``, compile their kernels into the compile cache too (:func:`warm_up`)."""
     specs = PRODUCT_FMUS if specs is None else specs
     dest = default_dest() if dest is None else Path(dest)
     names = list(specs) if not names else names
@@ -383,7 +385,115 @@ def build(names: list[str] | None = None, dest: Path | None = None, force: bool 
         if log:
             log(f"{'built   ' if built else 'current '} {path}")
         paths.append(path)
+    if warm:
+        warm_up(paths, log=log)
     return paths
+
+
+# -- compile-cache warm-up ------------------------------------------------------------------
+
+#: Run by :func:`warm_up` in a fresh interpreter: each FMU (path, bundled package) through
+#: fmpy for two steps of 2 ms, then the compile-cache figures of its kernels as JSON.
+WARM_SCRIPT = """
+import json, sys
+from fmpy import simulate_fmu
+stats = {}
+for path, package in zip(sys.argv[1::2], sys.argv[2::2]):
+    simulate_fmu(path, stop_time=0.004, output_interval=0.002, validate=False)
+    stats[package] = sys.modules[package + ".common.kernels"].cache_stats()
+print(json.dumps(stats))
+"""
+
+
+@dataclass(frozen=True)
+class Bundle:
+    """What the compile cache sees of a built FMU: its bundled package, the stamp of that
+    source tree (``kernels.digest_files``) and whether any of its files defines a kernel."""
+
+    package: str
+    stamp: str
+    has_kernels: bool
+
+
+def bundle(fmu: Path) -> Bundle:
+    """:class:`Bundle` of FMU file ``fmu``, read from its zip (the bundled package is the one
+    folder of ``resources/`` that holds ``common/kernels.py``)."""
+    from railcosim.fmus.common import kernels
+
+    with zipfile.ZipFile(fmu) as z:
+        names = z.namelist()
+        packages = {n.split("/")[1] for n in names if n.startswith("resources/")
+                    and n.endswith("/common/kernels.py") and n.count("/") == 3}
+        if len(packages) != 1:      # an FMU of sources without kernels.py
+            return Bundle("", "", False)
+        (package,) = packages
+        top = f"resources/{package}/"
+        files = [(n[len(top):], z.read(n)) for n in names
+                 if n.startswith(top) and not n.endswith("/")]
+    has_kernels = any(rel.endswith(".py") and not rel.endswith("common/kernels.py")
+                      and b"@kernel" in data for rel, data in files)
+    return Bundle(package, kernels.digest_files(files), has_kernels)
+
+
+def warm_marker(fmu: Path, info: Bundle | None = None) -> Path:
+    """File in the compile cache that says FMU ``fmu``'s kernels were compiled there."""
+    from railcosim.fmus.common import kernels
+
+    info = bundle(fmu) if info is None else info
+    return kernels.cache_dir() / info.stamp[:24] / f".warm-{Path(fmu).stem}"
+
+
+def warm_up(paths: list[Path], log=print) -> dict | None:
+    """Compile the kernels of the FMUs ``paths`` into the compile cache
+    (``fmus/common/kernels.py``): each FMU not warmed yet runs two steps through fmpy in one
+    fresh interpreter, from its own extracted copy, so the cache holds the code compiled
+    from exactly its sources (a kernel first called outside those steps compiles, and is
+    cached, at its first use).  Skipped for FMUs without kernels, with numba absent or
+    ``RAILCOSIM_NUMBA=0``.  A failure only warns: the cache is no part of an FMU's result.
+    Returns the cache figures by bundled package (None if nothing was run)."""
+    from railcosim.fmus.common import kernels
+
+    if not kernels.COMPILED:
+        return None
+    todo = []
+    for path in paths:
+        info = bundle(path)
+        if info.has_kernels and not warm_marker(path, info).is_file():
+            todo.append((Path(path), info))
+    if not todo:
+        return None
+    args = [str(a) for path, info in todo for a in (path, info.package)]
+    wall, cpu = time.perf_counter(), os.times()
+    try:
+        proc = subprocess.run([sys.executable, "-c", WARM_SCRIPT, *args],
+                              capture_output=True, text=True, timeout=1800)
+        stats = json.loads(proc.stdout.strip().splitlines()[-1]) if proc.returncode == 0 \
+            else None
+    except (subprocess.TimeoutExpired, OSError, ValueError, IndexError) as err:
+        proc, stats = err, None
+    wall = time.perf_counter() - wall
+    after = os.times()
+    cpu = after.children_user + after.children_system - cpu.children_user - cpu.children_system
+    if stats is None:
+        detail = getattr(proc, "stderr", None) or str(proc)
+        warnings.warn(f"railcosim build: compiling the kernels of "
+                      f"{', '.join(p.stem for p, _ in todo)} failed (they compile at first "
+                      f"use instead):\n{str(detail).strip()[-2000:]}", RuntimeWarning,
+                      stacklevel=2)
+        return None
+    for path, info in todo:
+        marker = warm_marker(path, info)
+        try:
+            marker.parent.mkdir(parents=True, exist_ok=True)
+            marker.write_text(json.dumps(stats.get(info.package)) + "\n")
+        except OSError:
+            pass
+    if log:
+        compiled = sum(s["compiled"] for s in stats.values())
+        loaded = sum(s["loaded"] for s in stats.values())
+        log(f"warmed   the kernels of {len(todo)} FMU(s) in {wall:.1f} s ({cpu:.1f} s CPU; "
+            f"{compiled} compiled, {loaded} from the cache) into {kernels.cache_dir()}")
+    return stats
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -41,14 +41,18 @@ import os
 import pickle
 from pathlib import Path
 
-try:  # numba is optional: without it every kernel runs interpreted
-    import numba
-except ImportError:  # pragma: no cover - exercised where numba is not installed
-    numba = None
+#: False with ``RAILCOSIM_NUMBA=0`` (or off/false/no) in the environment: numba not even imported.
+ENABLED = os.environ.get("RAILCOSIM_NUMBA", "1").strip().lower() not in ("0", "off", "false", "no")
+
+numba = None
+if ENABLED:
+    try:  # numba is optional: without it (or broken) every kernel runs interpreted
+        import numba
+    except Exception:  # pragma: no cover - exercised where numba is not installed
+        numba = None
 
 #: False where the kernels run interpreted (numba missing, or RAILCOSIM_NUMBA=0/off/false/no).
-COMPILED = numba is not None and os.environ.get("RAILCOSIM_NUMBA", "1").strip().lower() \
-    not in ("0", "off", "false", "no")
+COMPILED = numba is not None
 
 #: Every compiled kernel made in this process (numba dispatchers), for :func:`cache_stats`.
 KERNELS: list = []
@@ -99,22 +103,29 @@ def cache_stats() -> dict[str, int]:
     return {"kernels": len(KERNELS), "loaded": hits, "compiled": misses}
 
 
-@functools.lru_cache(maxsize=None)
-def tree_digest(tree: str) -> str:
-    """SHA-256 (hex) of the files below ``tree``: relative paths and contents, in a fixed
-    order; ``__pycache__`` folders, compiled files and the top ``__init__.py`` (which the
-    build generates per FMU, and which holds no kernel) left out.  Once per process."""
-    root = Path(tree)
+def digest_files(files) -> str:
+    """SHA-256 (hex) of a source tree given as (relative POSIX path, bytes) pairs: paths and
+    contents in the order of the paths; ``__pycache__`` folders, compiled files and the top
+    ``__init__.py`` (which the build generates per FMU, and which holds no kernel) left out.
+    The stamp of every kernel of that tree (``master/build.py`` computes it from an FMU's
+    zip to find its warm-up)."""
     h = hashlib.sha256()
-    for path in sorted(p for p in root.rglob("*") if p.is_file()):
-        rel = path.relative_to(root)
-        if "__pycache__" in rel.parts or path.suffix in (".pyc", ".pyo") \
-                or rel == Path("__init__.py"):
+    for rel, data in sorted(files):
+        parts = rel.split("/")
+        if "__pycache__" in parts or rel.endswith((".pyc", ".pyo")) or rel == "__init__.py":
             continue
-        data = path.read_bytes()
-        h.update(f"{rel.as_posix()}\0{len(data)}\0".encode())
+        h.update(f"{rel}\0{len(data)}\0".encode())
         h.update(data)
     return h.hexdigest()
+
+
+@functools.lru_cache(maxsize=None)
+def tree_digest(tree: str) -> str:
+    """:func:`digest_files` of the files below folder ``tree``; once per process."""
+    root = Path(tree)
+    return digest_files((p.relative_to(root).as_posix(), p.read_bytes())
+                        for p in root.rglob("*")
+                        if p.is_file() and "__pycache__" not in p.relative_to(root).parts)
 
 
 @functools.lru_cache(maxsize=None)
