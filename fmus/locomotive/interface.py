@@ -14,8 +14,9 @@ import numpy as np
 
 from ..common import carbody_bogie as cb
 from ..common.carbody_bogie import FRAME_LOADS, FRAME_MOTION, SIDES
+from ..common.kernels import kernel
 from ..common.model import Variable
-from .secondary import DOF
+from .secondary import DOF, N_DOF
 
 #: body coordinates (states) and their rates, with units
 BODY_DOF = (("y", "m"), ("z", "m"), ("roll", "rad"), ("pitch", "rad"), ("yaw", "rad"))
@@ -28,6 +29,40 @@ EXTERNAL_FORCE = (
     "added to the suspension's F_x in the train's equation of motion (train.py); no pitch "
     "moment.  Not connected in a co-simulation (0); a steady-state analysis sets it to the "
     "pull that holds the train's speed")
+
+
+@kernel
+def sum_axle_loads(u: np.ndarray, wheel_index: np.ndarray, out: np.ndarray) -> None:
+    """Write into ``out`` the measured load of every axle [N], bogie 1 axle 1 first: the sum
+    of its two wheels' inputs ``u[wheel_index[2 i]]``, ``u[wheel_index[2 i + 1]]``."""
+    for i in range(out.shape[0]):
+        out[i] = u[wheel_index[2 * i]] + u[wheel_index[2 * i + 1]]
+
+
+@kernel
+def write_outputs(y: np.ndarray, frame_loads: np.ndarray, forces: np.ndarray, radius: float,
+                  motion: np.ndarray, body: np.ndarray, extras: np.ndarray) -> None:
+    """Fill the output vector ``y`` (``CarBodyInterface.output_specs``) from the 12
+    ``frame_loads`` (bogie 1's six, then bogie 2's), the tractive ``forces`` of the 2n axles
+    [N], the rolling ``radius`` [m], ``motion`` (speed, acceleration, position), ``body``
+    (5 coordinates, 5 rates, lateral and vertical acceleration) and ``extras`` (hook force,
+    R_L, R_V, R, axle force, mu_a, design load, total force)."""
+    n = forces.shape[0] // 2
+    k = 0
+    for b in range(2):
+        for j in range(N_DOF):
+            y[k] = frame_loads[N_DOF * b + j]
+            k += 1
+        for i in range(n):
+            y[k] = forces[b * n + i] * radius
+            k += 1
+        for i in range(n):
+            y[k] = forces[b * n + i]
+            k += 1
+    for part in (motion, body, extras):
+        for j in range(part.shape[0]):
+            y[k] = part[j]
+            k += 1
 
 
 class CarBodyInterface:
@@ -121,7 +156,9 @@ class CarBodyInterface:
 
     def axle_loads(self, u: np.ndarray) -> np.ndarray:
         """Measured load of every axle [N], bogie 1 axle 1 first: sum of its two wheels."""
-        return u[self.all_loads].reshape(-1, 2).sum(axis=1)
+        out = np.empty(len(self.all_loads) // 2)
+        sum_axle_loads(np.ascontiguousarray(u, dtype=float), self.all_loads, out)
+        return out
 
     def assemble_outputs(self, frame_loads: np.ndarray, forces: np.ndarray, radius: float,
                          motion: tuple, body: np.ndarray, extras: tuple) -> np.ndarray:
@@ -129,10 +166,9 @@ class CarBodyInterface:
         axles, ``motion`` (speed, acceleration, position), ``body`` (5 coordinates, 5 rates,
         lateral and vertical acceleration) and ``extras`` (hook force, R_L, R_V, R, axle
         force, mu_a, design load, total force)."""
-        n = self.n_axles
-        parts = []
-        for b in range(2):
-            f = forces[b * n:(b + 1) * n]
-            parts += [frame_loads[b], f * radius, f]
-        parts += [np.asarray(motion, dtype=float), body, np.asarray(extras, dtype=float)]
-        return np.concatenate(parts)
+        y = np.empty(len(self.output_specs))
+        write_outputs(y, np.ascontiguousarray(frame_loads, dtype=float).reshape(-1),
+                      np.ascontiguousarray(forces, dtype=float), float(radius),
+                      np.asarray(motion, dtype=float), np.ascontiguousarray(body, dtype=float),
+                      np.asarray(extras, dtype=float))
+        return y

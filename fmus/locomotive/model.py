@@ -35,17 +35,107 @@ import math
 import numpy as np
 
 from ..common import carbody_bogie as cb
+from ..common.kernels import kernel
 from ..common.model import Model, Parameter, ParameterError, StateGroup, Variable
 from ..common.units import GRAVITY
-from .interface import BODY_DOF, BODY_RATES, EXTERNAL_FORCE, CarBodyInterface
+from . import traction as tr
+from . import train as tm
+from .interface import (BODY_DOF, BODY_RATES, EXTERNAL_FORCE, CarBodyInterface,
+                        sum_axle_loads, write_outputs)
 from .parameters import (COACH_MESSOUCI, LOCOMOTIVE_060EA, STATIC_AXLE_LOAD_060EA,
                          STATIC_AXLE_LOAD_COACH, carbody_parameters)
 from .secondary import DOF, N_DOF, SecondarySuspension, rods_active
-from .traction import TractionController
-from .train import TrainMotion
+from .traction import TractionController, tractive_forces
+from .train import TrainMotion, train_motion
 
 N_BODY = len(BODY_DOF)           # body coordinates y, z, roll, pitch, yaw
 _PITCH = 3                       # index of pitch among them
+N_STATES = 2 * N_BODY + 2        # body coordinates, their rates, train position and speed
+_SPEED = 2 * N_BODY + 1          # index of the train's speed V among the states
+
+# The kernels below read the model's constants packed into two arrays by ``_build``:
+#: ``CarBodyModel._constants`` [float]: the body's mass and inertias (the 5 masses its
+#: equations divide by) [kg, kg.m2], the hook's arm h_c - H [m], the rolling radius r_0 [m],
+#: then the train's (``train.TrainMotion.constants``) and the traction controller's
+#: (``traction.TractionController.constants``)
+HOOK_ARM, RADIUS = N_BODY, N_BODY + 1
+TRAIN = N_BODY + 2
+TRACTION = TRAIN + tm.N_CONSTANTS
+N_CONSTANTS = TRACTION + tr.N_CONSTANTS
+#: ``CarBodyModel._index`` [int]: the inputs train.external_force, bogie1/2.curvature,
+#: bogie1/2.cant, the number of outputs, then the wheel loads (two per axle, bogie 1 axle 1
+#: first: ``CarBodyInterface.all_loads``)
+EXTERNAL, CURVATURE_1, CURVATURE_2, CANT_1, CANT_2, N_OUTPUTS, LOADS = range(7)
+
+
+@kernel
+def generalised_forces(g_x: np.ndarray, g_u: np.ndarray, x: np.ndarray,
+                       u: np.ndarray) -> np.ndarray:
+    """Q = G_x x + G_u u [N, N.m]: the 18 generalised forces of the secondary suspension and
+    rods on the body, frame 1 and frame 2 (``CarBodyModel._force_matrices``)."""
+    return g_x @ x + g_u @ u
+
+
+@kernel
+def body_equations(g_x: np.ndarray, g_u: np.ndarray, c: np.ndarray, index: np.ndarray,
+                   x: np.ndarray, u: np.ndarray):
+    """The module docstring's equations in the state ``x`` with the inputs ``u``; ``c`` and
+    ``index`` the packed constants and input indices (``N_CONSTANTS``, ``LOADS``).
+
+    Returns the generalised forces Q (18), the body's accelerations (5), the speed V >= 0
+    [m/s], dV/dt [m/s2], the uncompensated acceleration a_nc [m/s2], the hook force F_h,
+    R_L and R_V [N]."""
+    gen = generalised_forces(g_x, g_u, x, u)
+    speed = max(x[_SPEED], 0.0)
+    accel, r_loco, r_wagons, hook = train_motion(c[TRAIN:TRACTION], speed, gen[0],
+                                                 u[index[EXTERNAL]])
+    kappa = 0.5 * (u[index[CURVATURE_1]] + u[index[CURVATURE_2]])
+    cant = 0.5 * (u[index[CANT_1]] + u[index[CANT_2]])
+    a_nc = speed * speed * kappa * math.cos(cant) + GRAVITY * math.sin(cant)
+    acc = gen[1:1 + N_BODY] / c[:N_BODY]
+    acc[0] -= a_nc
+    acc[_PITCH] += hook * c[HOOK_ARM] / c[_PITCH]
+    return gen, acc, speed, accel, a_nc, hook, r_loco, r_wagons
+
+
+@kernel
+def carbody_derivatives(g_x: np.ndarray, g_u: np.ndarray, c: np.ndarray, index: np.ndarray,
+                        x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """dx/dt of the car body (``CarBodyModel.derivatives``): the body's rates, its
+    accelerations, V and dV/dt."""
+    _, acc, speed, accel, _, _, _, _ = body_equations(g_x, g_u, c, index, x, u)
+    dx = np.empty(N_STATES)
+    dx[:N_BODY] = x[N_BODY:2 * N_BODY]
+    dx[N_BODY:2 * N_BODY] = acc
+    dx[2 * N_BODY] = speed
+    dx[_SPEED] = accel
+    return dx
+
+
+@kernel
+def carbody_outputs(g_x: np.ndarray, g_u: np.ndarray, c: np.ndarray, index: np.ndarray,
+                    t: float, mu: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """The output vector of the car body (``CarBodyModel.outputs``) at time ``t`` [s] with
+    the adhesion coefficient ``mu`` = mu_a(V) [1] the traction controller uses."""
+    gen, acc, speed, accel, a_nc, hook, r_loco, r_wagons = body_equations(g_x, g_u, c,
+                                                                          index, x, u)
+    wheels = index[LOADS:]
+    loads = np.empty(wheels.shape[0] // 2)
+    sum_axle_loads(u, wheels, loads)
+    forces = np.empty(loads.shape[0])
+    tractive_forces(c[TRACTION:N_CONSTANTS], t, mu, loads, forces)
+    lightest = np.argmin(loads)
+    design = loads[lightest] - c[TRACTION + tr.RESERVE] * forces[lightest]
+    body = np.empty(2 * N_BODY + 2)
+    body[:2 * N_BODY] = x[:2 * N_BODY]
+    body[2 * N_BODY] = acc[0] + a_nc
+    body[2 * N_BODY + 1] = acc[1]
+    motion = np.array([speed, accel, x[2 * N_BODY]])
+    extras = np.array([hook, r_loco, r_wagons, r_loco + r_wagons, forces[lightest], mu,
+                       design, forces.sum()])
+    y = np.empty(index[N_OUTPUTS])
+    write_outputs(y, gen[N_DOF:], forces, c[RADIUS], motion, body, extras)
+    return y
 
 
 class CarBodyModel(Model):
@@ -88,6 +178,15 @@ class CarBodyModel(Model):
         self._hook_arm = p["body.cg_height"] - p["hook.height"]   # h_c - H [m]
         self._radius = p["wheel.radius"]
         self._gen_x, self._gen_u = self._force_matrices()
+        # the kernels' packed constants and indices (HOOK_ARM, ..., EXTERNAL, ...)
+        self._constants = np.concatenate((self._mass, (self._hook_arm, self._radius),
+                                          self.train.constants, self.traction.constants))
+        io = self.io
+        self._index = np.concatenate((
+            (io.external_force_index, io.curvature_index[0], io.curvature_index[1],
+             io.cant_index[0], io.cant_index[1], len(self.output_specs)),
+            io.all_loads)).astype(np.int64)
+        assert self._constants.shape == (N_CONSTANTS,) and self.n_states == N_STATES
 
     def _check_combinations(self) -> None:
         """Non-physical combinations of parameters that are each within range (each message
@@ -263,7 +362,7 @@ class CarBodyModel(Model):
     def suspension_forces(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Generalised forces of the secondary suspension and rods [N, N.m]: on the body
         (x, y, z, roll, pitch, yaw at its CG), frame 1 and frame 2 (at their CGs)."""
-        return self._gen_x @ x + self._gen_u @ u
+        return generalised_forces(self._gen_x, self._gen_u, _vector(x), _vector(u))
 
     @property
     def longitudinal_inertia(self) -> float:
@@ -279,35 +378,21 @@ class CarBodyModel(Model):
         r_loco, r_wagons = self.train.resistance(speed)
         return r_loco + r_wagons - self.suspension_forces(x, u)[0]
 
-    def _evaluate(self, x: np.ndarray, u: np.ndarray):
-        gen = self.suspension_forces(x, u)
-        speed = max(x[2 * N_BODY + 1], 0.0)
-        io = self.io
-        accel, r_loco, r_wagons, hook = self.train.motion(speed, gen[0],
-                                                          u[io.external_force_index])
-        kappa = 0.5 * (u[io.curvature_index[0]] + u[io.curvature_index[1]])
-        cant = 0.5 * (u[io.cant_index[0]] + u[io.cant_index[1]])
-        a_nc = speed * speed * kappa * math.cos(cant) + GRAVITY * math.sin(cant)
-        acc = gen[1:1 + N_BODY] / self._mass
-        acc[0] -= a_nc
-        acc[_PITCH] += hook * self._hook_arm / self._mass[_PITCH]
-        return gen, acc, speed, accel, a_nc, (hook, r_loco, r_wagons)
-
     def derivatives(self, t, x, u):
-        _, acc, speed, accel, _, _ = self._evaluate(x, u)
-        return np.concatenate((x[N_BODY:2 * N_BODY], acc, (speed, accel)))
+        return carbody_derivatives(self._gen_x, self._gen_u, self._constants, self._index,
+                                   _vector(x), _vector(u))
 
     def outputs(self, t, x, u):
-        gen, acc, speed, accel, a_nc, (hook, r_loco, r_wagons) = self._evaluate(x, u)
-        loads = self.io.axle_loads(u)
-        forces, mu = self.traction.forces(t, speed, loads)
-        lightest = int(np.argmin(loads))
-        design = loads[lightest] - self.traction.reserve * forces[lightest]
-        body = np.concatenate((x[:2 * N_BODY], (acc[0] + a_nc, acc[1])))
-        extras = (hook, r_loco, r_wagons, r_loco + r_wagons, forces[lightest], mu, design,
-                  forces.sum())
-        return self.io.assemble_outputs(gen[N_DOF:].reshape(2, N_DOF), forces, self._radius,
-                                        (speed, accel, x[2 * N_BODY]), body, extras)
+        x = _vector(x)
+        # mu_a(V) outside the kernel: fmus/common/adhesion.py has no kernel of it yet
+        mu = self.traction.adhesion(max(x[_SPEED], 0.0))
+        return carbody_outputs(self._gen_x, self._gen_u, self._constants, self._index,
+                               float(t), float(mu), x, _vector(u))
+
+
+def _vector(v) -> np.ndarray:
+    """``v`` as the contiguous float array the kernels take (no copy if it is one)."""
+    return np.ascontiguousarray(v, dtype=float)
 
 
 class Locomotive060EAModel(CarBodyModel):

@@ -28,7 +28,46 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
+import numpy as np
+
+from ..common.kernels import kernel
 from ..common.units import GRAVITY
+
+#: positions in ``TrainMotion.constants``, the packed constants the kernels read:
+#: R_L0 [N], R_L2 [N.s2/m2], R_V0 [N], R_V2 [N.s2/m2], m_V (1 + gamma) [kg], the whole
+#: longitudinal inertia [kg], R(0) = R_L0 + R_V0 [N]
+(LOCO_CONSTANT, LOCO_QUADRATIC, WAGON_CONSTANT, WAGON_QUADRATIC, WAGON_INERTIA, INERTIA,
+ STANDSTILL_RESISTANCE) = range(7)
+N_CONSTANTS = 7
+
+
+@kernel
+def running_resistance(c: np.ndarray, speed: float) -> tuple[float, float]:
+    """R_L and R_V [N] at ``speed`` [m/s] (>= 0) while running; ``c`` the packed constants
+    (``TrainMotion.constants``)."""
+    v2 = speed * speed
+    return (c[LOCO_CONSTANT] + c[LOCO_QUADRATIC] * v2,
+            c[WAGON_CONSTANT] + c[WAGON_QUADRATIC] * v2)
+
+
+@kernel
+def train_motion(c: np.ndarray, speed: float, force: float,
+                 external: float) -> tuple[float, float, float, float]:
+    """dV/dt [m/s2], R_L, R_V and the hook force F_h [N] at ``speed`` [m/s] under the
+    longitudinal force ``force`` [N] of the bogies on the body and the ``external`` force
+    F_e [N] on the body at its centre of gravity (forward positive); ``c`` the packed
+    constants (``TrainMotion.constants``).  Dumitru et al.'s eq 18 while running; held at
+    rest the resistances react F_x + F_e (module docstring)."""
+    force = force + external
+    standstill = c[STANDSTILL_RESISTANCE]
+    if speed > 0.0 or force > standstill:
+        r_loco, r_wagons = running_resistance(c, max(speed, 0.0))
+        accel = (force - r_loco - r_wagons) / c[INERTIA]
+        return accel, r_loco, r_wagons, c[WAGON_INERTIA] * accel + r_wagons
+    # held at rest: the resistances react F_x
+    share = force / standstill if standstill > 0.0 else 0.0
+    r_wagons = share * c[WAGON_CONSTANT]
+    return 0.0, share * c[LOCO_CONSTANT], r_wagons, r_wagons
 
 
 class TrainMotion:
@@ -46,24 +85,19 @@ class TrainMotion:
         #: everything the longitudinal equation accelerates [kg]
         self.inertia = p["body.mass"] + p["locomotive.rotating_mass"] + self.wagon_inertia
         self.standstill_resistance = self.loco_constant + self.wagon_constant   # R(0) [N]
+        #: the constants above packed for the kernels (positions LOCO_CONSTANT, ...)
+        self.constants = np.array([self.loco_constant, self.loco_quadratic,
+                                   self.wagon_constant, self.wagon_quadratic,
+                                   self.wagon_inertia, self.inertia,
+                                   self.standstill_resistance], dtype=float)
 
     def resistance(self, speed: float) -> tuple[float, float]:
         """R_L and R_V [N] at ``speed`` [m/s] (>= 0) while running."""
-        v2 = speed * speed
-        return (self.loco_constant + self.loco_quadratic * v2,
-                self.wagon_constant + self.wagon_quadratic * v2)
+        return running_resistance(self.constants, float(speed))
 
     def motion(self, speed: float, force: float,
                external: float = 0.0) -> tuple[float, float, float, float]:
         """dV/dt [m/s2], R_L, R_V and the hook force F_h [N] at ``speed`` [m/s] under the
         longitudinal force ``force`` [N] of the bogies on the body and the ``external``
         force F_e [N] on the body at its centre of gravity (forward positive)."""
-        force = force + external
-        if speed > 0.0 or force > self.standstill_resistance:
-            r_loco, r_wagons = self.resistance(max(speed, 0.0))
-            accel = (force - r_loco - r_wagons) / self.inertia
-            return accel, r_loco, r_wagons, self.wagon_inertia * accel + r_wagons
-        # held at rest: the resistances react F_x
-        share = force / self.standstill_resistance if self.standstill_resistance > 0.0 else 0.0
-        r_wagons = share * self.wagon_constant
-        return 0.0, share * self.loco_constant, r_wagons, r_wagons
+        return train_motion(self.constants, float(speed), float(force), float(external))
