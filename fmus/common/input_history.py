@@ -16,9 +16,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from .kernels import kernel
+
+#: ``InputHistory`` evaluation modes: every input stamped at the step start, every input
+#: stamped at the step end, or a mix (``step_end`` per input)
+_START, _END, _MIXED = 0, 1, 2
+
 
 class InputHistory:
     """Last values of the inputs with their time stamps, and the polynomial through them.
+
+    The points are kept in preallocated arrays (oldest first, at most ``order + 1`` of each
+    kind) and the polynomial is evaluated by the compiled kernel ``lagrange_inputs``.
 
     Parameters
     ----------
@@ -33,64 +42,95 @@ class InputHistory:
     def __init__(self, n_inputs: int, step_end: np.ndarray, order: int):
         self.order = int(order)
         self.step_end = np.asarray(step_end, dtype=bool).reshape(n_inputs)
-        self._all_end = bool(self.step_end.all())
-        self._any_end = bool(self.step_end.any())
-        # newest last; each entry (stamp [s], values)
-        self.start_points: list[tuple[float, np.ndarray]] = []
-        self.end_points: list[tuple[float, np.ndarray]] = []
+        self._mode = (_END if self.step_end.all() else
+                      _MIXED if self.step_end.any() else _START)
+        keep = self.order + 1
+        # row 0: the start points (stamp t), row 1: the end points (stamp t + h)
+        self._stamps = np.zeros((2, keep))
+        self._values = np.zeros((2, keep, n_inputs))
+        self._counts = np.zeros(2, dtype=np.int64)
+
+    @property
+    def start_points(self) -> list[tuple[float, np.ndarray]]:
+        """(stamp [s], values) of the inputs at the starts of the last steps, oldest first."""
+        return self._points(0)
+
+    @property
+    def end_points(self) -> list[tuple[float, np.ndarray]]:
+        """(stamp [s], values) of the step-end inputs of the last steps, oldest first."""
+        return self._points(1)
+
+    def _points(self, row: int) -> list[tuple[float, np.ndarray]]:
+        return [(float(self._stamps[row, j]), self._values[row, j].copy())
+                for j in range(self._counts[row])]
 
     def seed(self, t0: float, u0: np.ndarray) -> None:
         """Record the inputs at initialisation: the first point of step-end inputs."""
-        self.end_points = [(t0, u0.copy())]
-        self.start_points = []
+        self._counts[:] = 0
+        self._push(1, t0, u0)
 
     def begin_step(self, t: float, h: float, u: np.ndarray) -> None:
         """Record the inputs set before ``doStep(t, h)``."""
-        keep = self.order + 1
-        self.start_points = _push(self.start_points, (t, u.copy()), keep)
-        self.end_points = _push(self.end_points, (t + h, u.copy()), keep)
+        self._push(0, t, u)
+        self._push(1, t + h, u)
+
+    def _push(self, row: int, stamp: float, u: np.ndarray) -> None:
+        """Append a point, the oldest dropped beyond ``order + 1``; a repeated stamp (a step
+        redone after a state restore) replaces the old value."""
+        stamps, values = self._stamps[row], self._values[row]
+        n = int(self._counts[row])
+        keep = [j for j in range(n) if stamps[j] != stamp][-self.order:] if self.order else []
+        m = len(keep)
+        stamps[:m] = stamps[keep]
+        values[:m] = values[keep]
+        stamps[m] = stamp
+        values[m] = u
+        self._counts[row] = m + 1
 
     def evaluate(self, tau: float, u_now: np.ndarray) -> np.ndarray:
         """Input vector at time ``tau`` [s] within the current step."""
         if self.order == 0:
             return u_now
-        if self._all_end:                  # the implicit solve: every input stamped t + H
-            return _lagrange(self.end_points, tau)
-        out = _lagrange(self.start_points, tau)
-        if self._any_end:
-            out = np.where(self.step_end, _lagrange(self.end_points, tau), out)
-        return out
+        return lagrange_inputs(self._mode, self.step_end, self._stamps, self._values,
+                               self._counts, float(tau))
 
     # state save/restore -------------------------------------------------------------
     def get_state(self) -> tuple:
-        return (
-            [(s, v.copy()) for s, v in self.start_points],
-            [(s, v.copy()) for s, v in self.end_points],
-        )
+        return self.start_points, self.end_points
 
     def set_state(self, state: tuple) -> None:
-        start, end = state
-        self.start_points = [(float(s), np.array(v, dtype=float)) for s, v in start]
-        self.end_points = [(float(s), np.array(v, dtype=float)) for s, v in end]
+        for row, points in enumerate(state):
+            points = points[-(self.order + 1):]
+            self._counts[row] = len(points)
+            for j, (s, v) in enumerate(points):
+                self._stamps[row, j] = float(s)
+                self._values[row, j] = np.asarray(v, dtype=float)
 
 
-def _push(points: list, point: tuple, keep: int) -> list:
-    # a repeated stamp (a step redone after a state restore) replaces the old value
-    points = [p for p in points if p[0] != point[0]]
-    points.append(point)
-    return points[-keep:]
-
-
-def _lagrange(points: list[tuple[float, np.ndarray]], tau: float) -> np.ndarray:
-    """Polynomial through ``points`` (at most three) evaluated at ``tau``."""
-    if len(points) == 1:
-        return points[0][1]
-    stamps = [p[0] for p in points]
-    result = np.zeros_like(points[0][1])
-    for j, (sj, vj) in enumerate(points):
+@kernel
+def lagrange(stamps, values, count, tau):
+    """Polynomial through the first ``count`` points (``stamps`` [s], rows of ``values``)
+    evaluated at ``tau`` [s]: sum_j values_j prod_{m != j} (tau - s_m) / (s_j - s_m)."""
+    if count == 1:
+        return values[0].copy()
+    result = np.zeros(values.shape[1])
+    for j in range(count):
         w = 1.0
-        for m, sm in enumerate(stamps):
+        for m in range(count):
             if m != j:
-                w *= (tau - sm) / (sj - sm)
-        result = result + w * vj
+                w *= (tau - stamps[m]) / (stamps[j] - stamps[m])
+        result = result + w * values[j]
     return result
+
+
+@kernel
+def lagrange_inputs(mode, step_end, stamps, values, counts, tau):
+    """The inputs at ``tau`` [s]: the polynomial through the start points (row 0 of
+    ``stamps``, ``values``, ``counts``), through the end points (row 1), or per input
+    (``step_end``) the one or the other (``mode``: ``_START``, ``_END``, ``_MIXED``)."""
+    if mode == _END:                       # the implicit solve: every input stamped t + H
+        return lagrange(stamps[1], values[1], counts[1], tau)
+    out = lagrange(stamps[0], values[0], counts[0], tau)
+    if mode == _MIXED:
+        out = np.where(step_end, lagrange(stamps[1], values[1], counts[1], tau), out)
+    return out

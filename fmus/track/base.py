@@ -12,14 +12,12 @@ from __future__ import annotations
 import numpy as np
 
 from ..common.model import Model
-from ..common.wheel_rail import (AXLE_OUTPUTS, MAX_AXLES, OUTPUTS_PER_AXLE, RAIL_OUTPUTS,
-                                 axle_parameters, track_outputs, vehicle_inputs,
+from ..common.wheel_rail import (MAX_AXLES, axle_parameters, track_outputs, vehicle_inputs,
                                  wheel_force_inputs)
+from . import kernels
 from .design import design_parameters
 from .design import from_parameters as design_from_parameters
 from .irregularity import from_parameters, irregularity_parameters
-
-_N_AXLE_OUT = len(AXLE_OUTPUTS)
 
 
 class TrackModel(Model):
@@ -54,9 +52,12 @@ class TrackModel(Model):
 
     def _build(self):
         self.n_axles = int(self.p["n_axles"])
-        self.offsets = np.array([self.p[f"axle{i}.offset"] for i in range(1, self.n_axles + 1)])
+        self.offsets = np.array([self.p[f"axle{i}.offset"] for i in range(1, self.n_axles + 1)],
+                                dtype=float)
         self.irregularity = from_parameters(self.p)
         self.design = design_from_parameters(self.p)
+        #: the geometry arguments of ``kernels.track_outputs``: offsets, irregularity, design
+        self.geometry = (self.offsets, *self.irregularity.kernel_data, self.design.pieces)
         self.input_specs = vehicle_inputs() + wheel_force_inputs()
         self.output_specs = track_outputs()
 
@@ -78,30 +79,11 @@ class TrackModel(Model):
         ``roll_rate`` shape (n_axles,) [rad, rad/s].  The irregularity, its rate (speed times
         slope) and its lateral acceleration (speed^2 times its curvature, by a central
         difference of the slope over +/- 5 mm) are added here, and the design curvature,
-        cant and their rates (speed times d/ds) at each axle.
+        cant and their rates (speed times d/ds) at each axle: one call of the compiled
+        ``kernels.track_outputs``.
         """
-        speed = u[0]
-        x = self.axle_positions(u)
-        irr_lat, irr_vert, slope_lat, slope_vert = self.irregularity.evaluate(x)
-        y = np.zeros((MAX_AXLES, OUTPUTS_PER_AXLE))
-        n = self.n_axles
-        y[:n, 0] = x
-        curv, cant, curv_slope, cant_slope = self.design.evaluate(x)
-        y[:n, 1] = curv
-        y[:n, 2] = cant
-        y[:n, 3] = roll
-        y[:n, 4] = roll_rate
-        y[:n, 5] = irr_lat
-        y[:n, 6] = irr_vert
-        y[:n, 7] = speed * curv_slope
-        y[:n, 8] = speed * cant_slope
-        dx = 5e-3
-        curvature = (self.irregularity.evaluate(x + dx)[2]
-                     - self.irregularity.evaluate(x - dx)[2]) / (2 * dx)
-        rail = y[:n, _N_AXLE_OUT:].reshape(n, 2, len(RAIL_OUTPUTS))
-        rail[:, :, 0] = lateral + irr_lat[:, None]
-        rail[:, :, 1] = vertical + irr_vert[:, None]
-        rail[:, :, 2] = lateral_velocity + (speed * slope_lat)[:, None]
-        rail[:, :, 3] = vertical_velocity + (speed * slope_vert)[:, None]
-        rail[:, :, 4] = lateral_acceleration + (speed**2 * curvature)[:, None]
-        return y.reshape(-1)
+        rail = np.stack([lateral, vertical, lateral_velocity, vertical_velocity,
+                         lateral_acceleration], axis=-1).astype(float)
+        return kernels.track_outputs(np.asarray(u, dtype=float), *self.geometry, rail,
+                                     np.asarray(roll, dtype=float),
+                                     np.asarray(roll_rate, dtype=float))

@@ -58,6 +58,7 @@ import numpy as np
 
 from ..common.model import Parameter, ParameterError
 from ..common.tables import TableError, read_table
+from .kernels import design_into
 
 #: lateral distance across which the superelevation ``cant=H`` is measured [m]
 CANT_REFERENCE = 1.5
@@ -119,6 +120,10 @@ class TrackDesign:
         else:
             self._slope = np.zeros((3, 0))
             self.end = 0.0
+        #: the pieces packed for the compiled kernel ``kernels.design_into``: one row each,
+        #: ``kernels.PIECE_COLUMNS``
+        self.pieces = np.ascontiguousarray(np.column_stack(
+            [self.start, self.length, self.value_start.T, self._slope.T]).reshape(-1, 8))
 
     @classmethod
     def straight(cls) -> "TrackDesign":
@@ -133,16 +138,9 @@ class TrackDesign:
     def _values(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Values and d/ds of the three quantities at ``s``, each of shape (3,) + s.shape."""
         s = np.asarray(s, dtype=float)
-        flat = s.reshape(-1)
-        if not self.start.size:
-            zero = np.zeros((3,) + s.shape)
-            return zero, zero.copy()
-        k = np.clip(np.searchsorted(self.start, flat, side="right") - 1, 0,
-                    self.start.size - 1)
-        u = np.clip(flat - self.start[k], 0.0, self.length[k])
-        value = self.value_start[:, k] + self._slope[:, k] * u
-        inside = (flat >= self.start[0]) & (flat < self.end)
-        slope = np.where(inside, self._slope[:, k], 0.0)
+        flat = np.ascontiguousarray(s.reshape(-1))
+        value, slope = np.empty((3, flat.size)), np.empty((3, flat.size))
+        design_into(self.pieces, flat, value, slope)
         return value.reshape((3,) + s.shape), slope.reshape((3,) + s.shape)
 
     def evaluate(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -33,6 +33,7 @@ import numpy as np
 from ..common.model import Parameter, StateGroup, Variable
 from ..common.wheel_rail import MAX_AXLES, SIDES
 from .base import TrackModel
+from .kernels import elastic_derivatives, elastic_outputs
 
 #: Mazilu 2009, section 3 (track under each axle of the Y32 bogie)
 TRACK_PARAMETERS = (
@@ -86,8 +87,6 @@ class ElasticTrackModel(TrackModel):
         n = self.n_axles
         self.mass, self.damping, self.stiffness = self.matrices()
         self._inv_mass = 1.0 / np.diag(self.mass)
-        self._ct = self.damping.T.copy()
-        self._kt = self.stiffness.T.copy()
         pos = [Variable(f"axle{i}.{d}", un, f"{d.replace('_', ' ')} deflection under axle {i}")
                for i in range(1, n + 1) for d, un in zip(DOF, DOF_UNITS)]
         vel = [Variable(f"axle{i}.{d}_rate", un + "/s", f"rate of {d.replace('_', ' ')} under "
@@ -95,6 +94,10 @@ class ElasticTrackModel(TrackModel):
         self.state_specs = tuple(pos + vel)
         q0, y0 = self.p["static.wheel_load"], self.p["static.rail_lateral_force"]
         self._preload = np.array([-y0, y0, 0.0, 2.0 * q0, 0.0])
+        #: the constants of the compiled ``kernels.elastic_derivatives`` and ``elastic_outputs``
+        self._equations = (np.ascontiguousarray(self.stiffness),
+                           np.ascontiguousarray(self.damping), self._inv_mass, self._preload,
+                           float(self.p["half_gauge"]))
 
     def _declare_state_groups(self) -> tuple[StateGroup, ...]:
         """The deflections under every axle (``DOF`` per axle) and their rates."""
@@ -141,34 +144,16 @@ class ElasticTrackModel(TrackModel):
                                    p["sleeper.vertical_damping"])
         return mass, damping, stiffness
 
-    def generalised_forces(self, u: np.ndarray) -> np.ndarray:
-        """Right-hand side f of M q'' + C q' + K q = f, shape (n_axles, 5)."""
-        forces = self.wheel_forces(u)
-        e = self.p["half_gauge"]
-        f = np.empty((self.n_axles, 5))
-        f[:, 0] = forces[:, 0, 0]
-        f[:, 1] = forces[:, 1, 0]
-        f[:, 2] = 0.0
-        f[:, 3] = forces[:, 0, 1] + forces[:, 1, 1]
-        f[:, 4] = e * (forces[:, 0, 1] - forces[:, 1, 1])
-        return f + self._preload
-
     def derivatives(self, t, x, u):
-        n = self.n_axles
-        q = x[: 5 * n].reshape(n, 5)
-        qd = x[5 * n:].reshape(n, 5)
-        qdd = (self.generalised_forces(u) - q @ self._kt - qd @ self._ct) * self._inv_mass
-        return np.concatenate((x[5 * n:], qdd.reshape(-1)))
+        """The rates, then q'' = M^-1 (f - C q' - K q) under every axle: one call of the
+        compiled ``kernels.elastic_derivatives``."""
+        return elastic_derivatives(np.asarray(x, dtype=float), np.asarray(u, dtype=float),
+                                   *self._equations)
 
     def outputs(self, t, x, u):
-        n = self.n_axles
-        e = self.p["half_gauge"]
-        q = x[: 5 * n].reshape(n, 5)
-        qd = x[5 * n:].reshape(n, 5)
-        lateral = q[:, 0:2]
-        lateral_velocity = qd[:, 0:2]
-        vertical = q[:, 3:4] + e * q[:, 4:5] * np.array([1.0, -1.0])
-        vertical_velocity = qd[:, 3:4] + e * qd[:, 4:5] * np.array([1.0, -1.0])
-        qdd = self.derivatives(t, x, u)[5 * n:].reshape(n, 5)
-        return self.assemble_outputs(u, lateral, vertical, lateral_velocity, vertical_velocity,
-                                     q[:, 4], qd[:, 4], qdd[:, 0:2])
+        """Rail heads (lateral: the rails; vertical: the sleeper's z +/- e roll, left +),
+        their velocities and lateral accelerations, plus the geometry of the track
+        (``TrackModel.assemble_outputs``): one call of the compiled
+        ``kernels.elastic_outputs``."""
+        return elastic_outputs(np.asarray(x, dtype=float), np.asarray(u, dtype=float),
+                               *self._equations, *self.geometry)

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..common.model import Parameter, ParameterError
 from ..common.tables import TableError, read_table
+from .kernels import IRR_DEFECT, IRR_NONE, IRR_RANDOM, IRR_TABLE, irregularity_into
 
 _DIRECTIONS = ("lateral", "vertical")
 
@@ -77,7 +78,20 @@ def _fail(name: str, value: Any, problem: str, allowed: str) -> ParameterError:
 
 
 class Irregularity:
-    """Base class of the irregularities; subclasses map 1-D ``x`` to a (4, n) array."""
+    """Base class of the irregularities: each subclass packs its constants into the arrays
+    of the compiled kernel ``kernels.irregularity_into`` (``kernel_data``), which maps 1-D
+    ``x`` to a (4, n) array."""
+
+    kind = IRR_NONE
+    _par = np.zeros(0)
+    _lines = np.zeros((0, 9))
+    _table = np.zeros((0, 5))
+
+    @property
+    def kernel_data(self) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+        """``kind, par, lines, table``: the arguments of ``kernels.irregularity_into`` that
+        describe this irregularity (see ``railcosim.fmus.track.kernels``)."""
+        return self.kind, self._par, self._lines, self._table
 
     def evaluate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Irregularity at track positions ``x``.
@@ -94,18 +108,15 @@ class Irregularity:
             vertical shift along +z [m] and their derivatives d/dx [1].
         """
         x = np.asarray(x, dtype=float)
-        out = self._evaluate(x.ravel()).reshape((4,) + x.shape)
+        flat = np.ascontiguousarray(x.reshape(-1))
+        out = np.empty((4, flat.size))
+        irregularity_into(*self.kernel_data, flat, out)
+        out = out.reshape((4,) + x.shape)
         return out[0], out[1], out[2], out[3]
-
-    def _evaluate(self, x: np.ndarray) -> np.ndarray:
-        raise NotImplementedError
 
 
 class NoIrregularity(Irregularity):
     """A perfect track: all four outputs are zero [m, m, 1, 1]."""
-
-    def _evaluate(self, x):
-        return np.zeros((4, x.size))
 
 
 class LocalDefect(Irregularity):
@@ -137,13 +148,9 @@ class LocalDefect(Irregularity):
         self.start = _check("defect_start", start)
         self.periods = _check("defect_periods", periods)
         self.end = self.start + self.periods * self.wavelength
-
-    def _evaluate(self, x):
-        inside = (x >= self.start) & (x <= self.end)
-        phase = 2.0 * np.pi * (x - self.start) / self.wavelength
-        sin = np.where(inside, np.sin(phase), 0.0)
-        dsin = np.where(inside, np.cos(phase) * (2.0 * np.pi / self.wavelength), 0.0)
-        return np.concatenate([np.outer(self.amplitude, sin), np.outer(self.amplitude, dsin)])
+        self.kind = IRR_DEFECT
+        self._par = np.array([self.amplitude[0], self.amplitude[1], self.wavelength,
+                              self.start, self.end], dtype=float)
 
 
 class RandomIrregularity(Irregularity):
@@ -222,8 +229,11 @@ class RandomIrregularity(Irregularity):
         amp = np.stack([self.components[d][1] for d in _DIRECTIONS], axis=1)
         phi = np.stack([phases[d] for d in _DIRECTIONS], axis=1)
         w = omega[:, None]
-        self._cos_coef = np.hstack([amp * np.cos(phi), -amp * w * np.sin(phi)])
-        self._sin_coef = np.hstack([-amp * np.sin(phi), -amp * w * np.cos(phi)])
+        cos_coef = np.hstack([amp * np.cos(phi), -amp * w * np.sin(phi)])
+        sin_coef = np.hstack([-amp * np.sin(phi), -amp * w * np.cos(phi)])
+        self.kind = IRR_RANDOM
+        self._par = np.array([self.start, self.length, self.taper], dtype=float)
+        self._lines = np.ascontiguousarray(np.hstack([w, cos_coef, sin_coef]))
 
     def psd(self, omega: np.ndarray, direction: str = "lateral") -> np.ndarray:
         """Target one-sided PSD ``A / (B + Omega)^3`` (Mazilu 2009, eq. 20) [m^2/(rad/m)].
@@ -237,29 +247,6 @@ class RandomIrregularity(Irregularity):
         with np.errstate(divide="ignore", invalid="ignore"):
             s = self._a[direction] / (self.spectrum_b + np.abs(omega)) ** 3
         return np.where(band, s, 0.0)
-
-    def _evaluate(self, x):
-        out = np.zeros((4, x.size))
-        s = x - self.start
-        idx = np.flatnonzero((s >= 0.0) & (s <= self.length))
-        omega = self.components["lateral"][0]
-        chunk = max(1, 2**20 // omega.size)  # bound the (points x lines) work arrays
-        for i in range(0, idx.size, chunk):
-            j = idx[i:i + chunk]
-            theta = np.outer(s[j], omega)
-            out[:, j] = (np.cos(theta) @ self._cos_coef + np.sin(theta) @ self._sin_coef).T
-        if self.taper > 0.0 and idx.size:
-            # raised cosine w = (1 - cos(pi u / T)) / 2 with u the distance to the nearer end
-            si = s[idx]
-            u = np.minimum(si, self.length - si)
-            ramp = u < self.taper
-            w = np.where(ramp, 0.5 * (1.0 - np.cos(np.pi * u / self.taper)), 1.0)
-            dw = np.where(ramp, 0.5 * np.pi / self.taper * np.sin(np.pi * u / self.taper), 0.0)
-            dw = np.where(si <= self.length - si, dw, -dw)  # du/dx = -1 near the far end
-            y = out[:2, idx]
-            out[2:, idx] = w * out[2:, idx] + dw * y
-            out[:2, idx] = w * y
-        return out
 
 
 class TabulatedIrregularity(Irregularity):
@@ -289,15 +276,10 @@ class TabulatedIrregularity(Irregularity):
                         "vertical [m] after a header line") from None
         self.position = table[:, 0]
         self.values = table[:, 1:].T  # (2, n): lateral, vertical [m]
-        self._slopes = np.diff(self.values, axis=1) / np.diff(self.position)
-
-    def _evaluate(self, x):
-        xp = self.position
-        inside = (x >= xp[0]) & (x <= xp[-1])
-        seg = np.clip(np.searchsorted(xp, x, side="right") - 1, 0, xp.size - 2)
-        slope = np.where(inside, self._slopes[:, seg], 0.0)
-        value = np.where(inside, self.values[:, seg] + slope * (x - xp[seg]), 0.0)
-        return np.concatenate([value, slope])
+        slopes = np.diff(self.values, axis=1) / np.diff(self.position)
+        self.kind = IRR_TABLE
+        self._table = np.ascontiguousarray(np.column_stack(
+            [self.position, self.values.T, np.vstack([slopes.T, np.zeros((1, 2))])]))
 
 
 def from_parameters(p: Mapping[str, Any]) -> Irregularity:
