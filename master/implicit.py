@@ -49,9 +49,22 @@ class ImplicitInterface:
     input_order = 1
 
     def __init__(self, exchange: Exchange, order: list[str], system: System,
-                 rtol: float = 1e-6, max_iterations: int = 8, max_halvings: int = 4):
+                 rtol: float = 1e-6, max_iterations: int = 8, max_halvings: int = 4,
+                 predictor_order: int = 1, skip_exogenous: bool = False,
+                 broyden_first: bool = False, criterion: str = "residual",
+                 scaled_broyden: bool = False):
+        if predictor_order not in (0, 1, 2, 3):
+            raise CosimError(f"implicit: predictor_order = {predictor_order!r} must be 0, 1, "
+                             "2 or 3 (degree of the extrapolation of the lagged inputs)")
         self.exchange, self.order = exchange, order
         self.rtol, self.max_iterations, self.max_halvings = rtol, max_iterations, max_halvings
+        self.predictor_order = predictor_order
+        if criterion not in ("residual", "correction"):
+            raise CosimError(f"implicit: criterion = {criterion!r} must be 'residual' or "
+                             "'correction'")
+        self.skip_exogenous, self.broyden_first = skip_exogenous, broyden_first
+        self.criterion, self.scaled_broyden = criterion, scaled_broyden
+        self._trusted = False          # the Jacobian's last Newton step converged
         rank = {n: k for k, n in enumerate(order)}
         lagged = [c for c in system.connections if rank[c.source] >= rank[c.target]]
         if not lagged:
@@ -77,9 +90,17 @@ class ImplicitInterface:
         self.halvings = 0
         self._scale = np.zeros(self.n)
         self._history: list[np.ndarray] = []
+        #: lagged inputs whose source output no iterate has changed in a finite-difference
+        #: build (curvature, cant: functions of time alone); their columns are skipped
+        self.exogenous = np.zeros(self.n, dtype=bool)
         self.trials = 0
         self.jacobian_builds = 0
+        self.jacobian_trials = 0
         self.steps = 0
+        #: per accepted macro step: its trials; per converged solve: the predictor's error,
+        #: the largest |accepted - predicted| over the lagged inputs in tolerances
+        self.step_trials: list[int] = []
+        self.predictor_errors: list[float] = []
 
     @staticmethod
     def step_end_inputs(system: System, order: list[str]) -> dict[str, list[str]]:
@@ -88,14 +109,17 @@ class ImplicitInterface:
 
     def stats(self) -> dict[str, int]:
         """Accepted macro steps, trial steps (each one doStep of every component), finite-
-        difference Jacobian builds and step halvings so far."""
+        difference Jacobian builds, the trials they cost and step halvings so far."""
         return {"steps": self.steps, "trials": self.trials,
-                "jacobian_builds": self.jacobian_builds, "halvings": self.halvings}
+                "jacobian_builds": self.jacobian_builds,
+                "jacobian_trials": self.jacobian_trials, "halvings": self.halvings}
 
     # -- one macro step --------------------------------------------------------------------
     def step(self, t: float, h: float) -> None:
+        before = self.trials
         self._advance(t, h, 0)
         self.steps += 1
+        self.step_trials.append(self.trials - before)
 
     def _advance(self, t: float, h: float, depth: int) -> None:
         """Take the step [t, t + h]; where Newton does not converge (a jump in the contact
@@ -126,43 +150,74 @@ class ImplicitInterface:
             self._advance(t, h / 2, depth + 1)
             self._advance(t + h / 2, h / 2, depth + 1)
             return
-        self._history = (self._history + [(t + h, w.copy())])[-2:]
+        keep = max(2, self.predictor_order + 1)
+        self._history = (self._history + [(t + h, w.copy())])[-keep:]
         self._scale = np.maximum(self._scale, np.abs(w))
 
     def _solve(self, states, t: float, h: float) -> tuple[bool, np.ndarray, np.ndarray]:
         """Newton on the lagged inputs at t + h; the components end at the last trial.  A
         singular Jacobian ends the iteration unconverged (``_singular`` set).  The first
         trial starts from the states just saved, so it restores nothing; the tolerance and
-        the scaled residual norm of an iterate are computed once."""
+        the scaled residual norm of an iterate are computed once.  A Jacobian build leaves
+        the components at its last perturbed trial: the iterate is stepped again only if it
+        is accepted as it is (``at_w``)."""
         self._singular = False
-        w = self._predict(t + h)
+        w = predicted = self._predict(t + h)
         r = self._trial(states, t, h, w, restore=False)
+        at_w = True
         if self.jacobian is None or self._jacobian_step != h:
-            r = self._build_jacobian(states, t, h, w, r)
+            self._build_jacobian(states, t, h, w, r)
+            at_w = False
         tol = self._tol(w)
         err = None                     # the scaled norm |r / tol| once it is needed
-        for _ in range(self.max_iterations):
+        stalls = 0
+        converged = False
+        for it in range(self.max_iterations + 1):
             if _within(r, tol):
-                return True, w, r
+                converged = True
+                break
             try:
                 dw = -np.linalg.solve(self.jacobian, r)
             except np.linalg.LinAlgError:
                 self._singular = True
                 return False, w, r
+            if self.criterion == "correction" and self._trusted and _within(dw, tol):
+                converged = True       # the iterate is within tolerance of the solution
+                break
+            if it == self.max_iterations:
+                break
             w_new = w + dw
             r_new = self._trial(states, t, h, w_new)
+            at_w = True
             tol_new = self._tol(w_new)
+            if _within(r_new, tol_new):
+                self._broyden(dw, r_new - r)
+                w, r, tol = w_new, r_new, tol_new
+                converged = True
+                break
             err_new = np.linalg.norm(r_new / tol_new)
             if err is None:
                 err = np.linalg.norm(r / tol)
             if err_new > 0.5 * err:
-                # stalled: the Jacobian changed (contact opened or closed): rebuild it
-                r_new = self._build_jacobian(states, t, h, w_new, r_new)
-                err_new = None
+                # stalled: the Jacobian changed (contact opened or closed): a rank-one
+                # update first where ``broyden_first``, else (or stalled again) rebuild it
+                stalls += 1
+                if self.broyden_first and stalls == 1:
+                    self._broyden(dw, r_new - r)
+                    self._trusted = False
+                else:
+                    self._build_jacobian(states, t, h, w_new, r_new)
+                    at_w = False
+                    err_new = None
             else:
                 self._broyden(dw, r_new - r)
+                self._trusted = True
             w, r, tol, err = w_new, r_new, tol_new, err_new
-        return _within(r, tol), w, r
+        if converged:
+            if not at_w:
+                r = self._trial(states, t, h, w)
+            self.predictor_errors.append(float(np.max(np.abs(w - predicted) / tol)))
+        return converged, w, r
 
     def _trial(self, states, t: float, h: float, w: np.ndarray,
                restore: bool = True) -> np.ndarray:
@@ -186,38 +241,67 @@ class ImplicitInterface:
         return w - ex.values[self._src]
 
     def _predict(self, t_end: float) -> np.ndarray:
-        """Lagged inputs at ``t_end`` [s], extrapolated linearly in time from the last two
-        accepted steps (any step sizes)."""
+        """Lagged inputs at ``t_end`` [s], extrapolated in time by the polynomial of degree
+        ``predictor_order`` (or less while fewer steps are accepted) through the last
+        accepted values (Lagrange's form, any step sizes)."""
         if not self._history:
             return self.exchange.values[self._src].copy()
-        if len(self._history) == 1:
-            return self._history[-1][1].copy()
-        (t0, w0), (t1, w1) = self._history
-        return w1 + (w1 - w0) * (t_end - t1) / (t1 - t0)
+        if self.predictor_order == 1 and len(self._history) >= 2:
+            (t0, w0), (t1, w1) = self._history[-2:]
+            return w1 + (w1 - w0) * (t_end - t1) / (t1 - t0)
+        nodes = self._history[-(self.predictor_order + 1):]
+        times = [tk for tk, _ in nodes]
+        out = np.zeros(self.n)
+        for i, (ti, wi) in enumerate(nodes):
+            weight = 1.0
+            for j, tj in enumerate(times):
+                if j != i:
+                    weight *= (t_end - tj) / (ti - tj)
+            out += weight * wi
+        return out
 
     def _tol(self, w: np.ndarray) -> np.ndarray:
         return self.rtol * np.maximum(np.abs(w), self._scale) + self._atol
 
-    def _build_jacobian(self, states, t, h, w, r) -> np.ndarray:
-        """Finite-difference Jacobian of the residual, one trial per lagged input; ends with
-        a trial at ``w`` again so the components hold that step, whose residual it returns."""
-        jac = np.zeros((self.n, self.n))
+    def _build_jacobian(self, states, t, h, w, r) -> None:
+        """Finite-difference Jacobian of the residual at ``w`` (residual ``r``, the
+        components just stepped with it), one trial per lagged input; the components end at
+        the last perturbed trial.  With ``skip_exogenous``, the lagged inputs whose source
+        outputs no perturbation of the first build changed (``exogenous``: functions of
+        time alone, such as the track's curvature and cant) get no trial in later builds:
+        their rows are those of the identity, so Newton sets them to their sources' values
+        whatever their columns hold, and their columns are taken as the identity's.  A
+        later build that sees such an output change marks it endogenous again."""
+        ex = self.exchange
+        y0 = ex.values[self._src].copy()
+        changed = np.zeros(self.n, dtype=bool)
+        skip = self.exogenous if (self.skip_exogenous and self.jacobian is not None) else None
+        jac = np.eye(self.n) if skip is not None else np.zeros((self.n, self.n))
         for k in range(self.n):
+            if skip is not None and skip[k]:
+                continue
             dk = 1e-6 * max(abs(w[k]), self._scale[k]) + 1e3 * self._atol[k]
             wk = w.copy()
             wk[k] += dk
             jac[:, k] = (self._trial(states, t, h, wk) - r) / dk
+            changed |= ex.values[self._src] != y0
+            self.jacobian_trials += 1
+        self.exogenous = ~changed if skip is None else self.exogenous & ~changed
         self.jacobian = jac
         self._jacobian_step = h
         self.jacobian_builds += 1
-        return self._trial(states, t, h, w)
+        self._trusted = True
 
     def _broyden(self, dw: np.ndarray, dr: np.ndarray) -> None:
-        """Broyden's rank-one update J += (dr - J dw) dw^T / (dw^T dw), in place (the same
-        operations as ``np.outer(...) / denom`` without its temporaries)."""
-        denom = float(dw @ dw)
+        """Broyden's rank-one update J += (dr - J dw) v^T / (v^T dw), in place (the same
+        operations as ``np.outer(...) / denom`` without its temporaries): v = dw (the
+        least change of J in the Frobenius norm), or with ``scaled_broyden`` v = dw / a**2
+        with a the absolute tolerances (the least change of J measured in tolerances, so
+        that the velocities' large numbers do not make the update one of them alone)."""
+        v = dw / self._atol ** 2 if self.scaled_broyden else dw
+        denom = float(v @ dw)
         if denom > 0:
-            update = np.multiply.outer(dr - self.jacobian @ dw, dw, out=self._update)
+            update = np.multiply.outer(dr - self.jacobian @ dw, v, out=self._update)
             update /= denom
             self.jacobian += update
 

@@ -1,0 +1,175 @@
+"""Trials per communication step of the implicit interface solve (issue 13, item 3).
+
+    python benchmarks/trials.py [--stop 0.6] [--repeat 1] [--variants old,new]
+                                [--cases y32_defect_2.1mm,y32_defect_4.6mm]
+
+Runs the first ``--stop`` s of the default scenario (``scenarios/y32_defect_2.1mm.toml``,
+the Y32 bogie on the elastic track over the 2.1 mm defect at 66.22 m/s, on the tread) and
+of its 4.6 mm twin (flange contact from about 0.34 s) with each variant of
+``railcosim.master.implicit.ImplicitInterface`` (``VARIANTS``: its keyword arguments) and
+prints per case and variant:
+
+- trials (doSteps per FMU) per communication step: mean, median and histogram;
+- the finite-difference Jacobian builds and the trials they cost;
+- the predictor's error: the largest |accepted - predicted| lagged input of a step in
+  interface tolerances (``ImplicitInterface.predictor_errors``), median, 90th percentile
+  and the share of steps within one tolerance;
+- the peak guiding force of the leading wheelset at the communication points [kN] and its
+  difference to the monolithic reference (``railcosim.analysis.monolithic``, DOP853 at
+  rtol 1e-8, sampled at the same points; computed once per case and stop time and kept in
+  ``--out``);
+- the CPU time of the run [s] (``time.process_time``, median of ``--repeat``, variants
+  run alternately).
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import json
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+from railcosim.analysis.monolithic import simulate_monolithic
+from railcosim.master import load_scenario
+from railcosim.master.execution import Execution
+from railcosim.master.implicit import ImplicitInterface
+from railcosim.master.observers import Recording, StopConditions, recorded_signals
+from railcosim.master.recorder import Results
+from railcosim.master.run import load_system
+
+ROOT = Path(__file__).resolve().parent.parent
+CASES = ("y32_defect_2.1mm", "y32_defect_4.6mm")
+GUIDING = ["bogie.axle1.left.guiding_force", "bogie.axle1.right.guiding_force"]
+
+#: ImplicitInterface keyword arguments of each variant; "old": the solve before issue 13's
+#: item 3 (linear predictor, every column by finite differences, rebuilt on every stall)
+VARIANTS = {
+    "old": {"predictor_order": 1, "skip_exogenous": False, "broyden_first": False,
+            "criterion": "residual"},
+    "default": {},
+    "quad": {"predictor_order": 2},
+    "quad+skip": {"predictor_order": 2, "skip_exogenous": True},
+    "quad+skip+broyden": {"predictor_order": 2, "skip_exogenous": True,
+                          "broyden_first": True},
+    "quad+skip+corr": {"predictor_order": 2, "skip_exogenous": True,
+                       "criterion": "correction"},
+    "quad+skip+broyden+corr": {"predictor_order": 2, "skip_exogenous": True,
+                               "broyden_first": True, "criterion": "correction"},
+    "q+s+b+c rtol1e-5": {"predictor_order": 2, "skip_exogenous": True,
+                         "broyden_first": True, "criterion": "correction", "rtol": 1e-5},
+    "q+s+sb": {"predictor_order": 2, "skip_exogenous": True, "scaled_broyden": True},
+    "q+s+b+sb": {"predictor_order": 2, "skip_exogenous": True, "broyden_first": True,
+                 "scaled_broyden": True},
+    "q+s+b+sb rtol1e-5": {"predictor_order": 2, "skip_exogenous": True,
+                          "broyden_first": True, "scaled_broyden": True, "rtol": 1e-5},
+    "q+s+b rtol1e-5": {"predictor_order": 2, "skip_exogenous": True,
+                       "broyden_first": True, "rtol": 1e-5},
+}
+
+
+def scenario(case: str, stop: float):
+    sc = load_scenario(ROOT / "scenarios" / f"{case}.toml")
+    sc.simulation.stop_time = stop
+    sc.output.signals = GUIDING
+    sc.output.decimation = 1
+    return sc
+
+
+def peak(results: Results) -> float:
+    """Peak guiding force of the leading wheelset at the recorded points [N]."""
+    return float(np.max(np.maximum(results[GUIDING[0]], results[GUIDING[1]])))
+
+
+def reference_peak(case: str, stop: float, out: Path) -> float:
+    """The monolithic reference's peak guiding force [N], cached in ``out``."""
+    cache = out / "reference.json"
+    known = json.loads(cache.read_text()) if cache.is_file() else {}
+    key = f"{case}@{stop:g}"
+    if key not in known:
+        run = simulate_monolithic(scenario(case, stop), out / f"mono_{case}_{stop:g}")
+        if not run.completed:
+            raise RuntimeError(f"monolithic {case}: {run.error or run.stop_reason}")
+        known[key] = peak(run.results)
+        out.mkdir(parents=True, exist_ok=True)
+        cache.write_text(json.dumps(known, indent=1))
+    return known[key]
+
+
+def run_variant(case: str, stop: float, options: dict, out: Path) -> dict:
+    """One co-simulation with ``ImplicitInterface(**options)``; its counts and peak."""
+    sc = scenario(case, stop)
+    settings = sc.simulation
+    system = load_system(sc)
+    execution = Execution(system, settings)
+    execution.algorithm_class = functools.partial(ImplicitInterface, **options)
+    out.mkdir(parents=True, exist_ok=True)
+    recording = Recording(out / "results.csv", system,
+                          recorded_signals(system, sc.output.signals), sc.output.decimation)
+    cpu0 = time.process_time()
+    execution.run([recording, StopConditions(settings.stop_when, system)])
+    cpu = time.process_time() - cpu0
+    if not execution.completed or execution.stop_reason:
+        raise RuntimeError(f"{case} {options}: {execution.error or execution.stop_reason}")
+    alg = execution.algorithm
+    trials = np.array(alg.step_trials)
+    errors = np.array(alg.predictor_errors)
+    return {"cpu_s": cpu, "trials_per_step": float(trials.mean()),
+            "median_trials": float(np.median(trials)),
+            "histogram": {int(k): int(v) for k, v in zip(*np.unique(trials,
+                                                                   return_counts=True))},
+            **alg.stats(),
+            "predictor_error_median": float(np.median(errors)),
+            "predictor_error_p90": float(np.percentile(errors, 90)),
+            "predictor_within_tol": float(np.mean(errors <= 1.0)),
+            "peak_N": peak(Results.from_csv(recording.path))}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--stop", type=float, default=0.6, help="simulated time [s]")
+    parser.add_argument("--repeat", type=int, default=1, help="runs per variant (CPU median)")
+    parser.add_argument("--variants", default="old,default",
+                        help=f"comma-separated, of {', '.join(VARIANTS)}")
+    parser.add_argument("--cases", default=",".join(CASES))
+    parser.add_argument("--out", type=Path, default=ROOT / "results" / "trials")
+    parser.add_argument("--json", type=Path, help="write the table here")
+    args = parser.parse_args()
+    variants = args.variants.split(",")
+    for v in variants:
+        if v not in VARIANTS:
+            parser.error(f"--variants: '{v}' is not one of {', '.join(VARIANTS)}")
+    table = []
+    for case in args.cases.split(","):
+        ref = reference_peak(case, args.stop, args.out)
+        runs: dict[str, list[dict]] = {v: [] for v in variants}
+        for _ in range(args.repeat):               # variants alternately (a noisy machine)
+            for v in variants:
+                runs[v].append(run_variant(case, args.stop, VARIANTS[v],
+                                           args.out / f"{case}_{v}"))
+        print(f"\n{case}, 0-{args.stop:g} s; monolithic peak guiding force "
+              f"{ref / 1e3:.3f} kN")
+        print(f"{'variant':<18} {'trials/step':>11} {'median':>6} {'jac builds':>10} "
+              f"{'jac trials':>10} {'pred err med':>12} {'p90':>8} {'<=1 tol':>7} "
+              f"{'peak [kN]':>9} {'vs mono':>8} {'CPU [s]':>7}  histogram (trials: steps)")
+        for v in variants:
+            r = dict(runs[v][-1])
+            r["cpu_s"] = statistics.median(x["cpu_s"] for x in runs[v])
+            r["peak_vs_monolithic_percent"] = 100 * (r["peak_N"] / ref - 1)
+            hist = " ".join(f"{k}:{n}" for k, n in sorted(r["histogram"].items()))
+            print(f"{v:<18} {r['trials_per_step']:11.3f} {r['median_trials']:6.1f} "
+                  f"{r['jacobian_builds']:10d} {r['jacobian_trials']:10d} "
+                  f"{r['predictor_error_median']:12.3g} {r['predictor_error_p90']:8.3g} "
+                  f"{100 * r['predictor_within_tol']:6.1f}% {r['peak_N'] / 1e3:9.3f} "
+                  f"{r['peak_vs_monolithic_percent']:+7.3f}% {r['cpu_s']:7.2f}  {hist}")
+            table.append({"case": case, "variant": v, "options": VARIANTS[v],
+                          "stop_s": args.stop, "reference_peak_N": ref, **r})
+    if args.json:
+        args.json.write_text(json.dumps(table, indent=1))
+
+
+if __name__ == "__main__":
+    main()
