@@ -1,33 +1,41 @@
-"""Cost of one right-hand side evaluation of the Y32 bogie model.
+"""Cost of one right-hand side evaluation of the bogie models, compiled and interpreted.
 
     python benchmarks/bogie_derivatives.py [--number N] [--repeat R] [--profile P]
                                            [--baseline DIR]
 
-Prints the median time [us] per ``derivatives`` and per ``outputs`` call of
-``Y32BogieModel`` (median over R repeats of ``timeit`` with N calls each; conical profile
-unless ``--profile table``) at two states:
+Prints the median CPU time (``time.process_time``) [us] per ``derivatives`` and per
+``outputs`` call of ``Y32BogieModel`` and ``CoCoBogieModel`` (median over R repeats of N
+calls each; conical profile unless ``--profile table``) at two states:
 
 * centred: the static equilibrium on a centred track (tread contact only);
-* flange: both wheelsets shifted to the left by 8.5 and 8.0 mm, past the 7.5 mm flange
-  clearance, yawed, with velocities and a little rail motion (tread and flange contact).
+* flange: the first wheelset past its left flange clearance by 1.9 mm, the others by 1.4 mm,
+  yawed, with velocities and a little rail motion (tread and flange contact);
+
+with the kernels compiled (this process: numba, ``fmus/bogie/kernels.py``) and interpreted
+(a subprocess with ``RAILCOSIM_NUMBA=0``), side by side, and their ratio.  The two take
+turns within every repeat (one repeat in this process, then one in the subprocess, which
+stays alive), so that a change of machine load affects both alike.
 
 ``--baseline DIR`` times a copy of the ``fmus`` package as well (DIR is the copied package
-directory, e.g. ``/tmp/old/fmus_old``; it is imported under its directory name), side by
-side in the same run, and prints the largest difference of its results from the current
-package's.
+directory, e.g. ``/tmp/old/fmus_old``; it is imported under its directory name), in this
+process, and prints the largest difference of its results from the current package's.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import json
+import os
 import statistics
+import subprocess
 import sys
-import timeit
-from functools import partial
+import time
 from pathlib import Path
 
 import numpy as np
+
+MODELS = ("Y32BogieModel", "CoCoBogieModel")
 
 
 def states(model) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -36,9 +44,19 @@ def states(model) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     x0 = model.initial_state()
     u0 = model.default_inputs()
     flange = x0.copy()
-    flange[6:16] += [0.2e-3, 8.5e-3, 0.0, 0.0, 2e-3, -0.1e-3, 8.0e-3, 0.0, 0.0, -1e-3]
-    flange[nq + 6:nq + 16] = [0.01, 0.05, 0.0, 0.001, 0.01, -0.01, 0.03, 0.0, -0.001, 0.02]
-    flange[nq + 16:nq + 20] = [0.05, -0.05, 0.02, 0.0]
+    clearance = model.p["contact.flange_clearance"]
+    for i in range(1, model.n_wheelsets + 1):
+        sign = (-1.0) ** i
+        flange[model.state_index(f"axle{i}.wheelset.y")] += clearance + (1.9e-3 if i == 1
+                                                                         else 1.4e-3)
+        flange[model.state_index(f"axle{i}.wheelset.x")] += 0.2e-3 * sign
+        flange[model.state_index(f"axle{i}.wheelset.yaw")] += 2e-3 * sign
+        flange[nq + model.state_index(f"axle{i}.wheelset.x")] = 0.01 * sign
+        flange[nq + model.state_index(f"axle{i}.wheelset.y")] = 0.05
+        flange[nq + model.state_index(f"axle{i}.wheelset.roll")] = 0.001 * sign
+        flange[nq + model.state_index(f"axle{i}.wheelset.yaw")] = 0.01 * sign
+        flange[nq + model.state_index(f"axle{i}.left.spin")] = 0.05 * sign
+        flange[nq + model.state_index(f"axle{i}.right.spin")] = -0.05 * sign
     u = u0.copy()
     u[model.input_index("axle1.left.rail_lateral")] = 0.2e-3
     u[model.input_index("axle1.left.rail_lateral_velocity")] = 0.01
@@ -46,64 +64,106 @@ def states(model) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return {"centred": (x0, u0), "flange": (flange, u)}
 
 
-def time_calls(calls: dict, number: int, repeat: int) -> dict[str, float]:
-    """Median time [us] of one call of each function in ``calls`` (no arguments).
-
-    The functions take turns within every repeat, so that a change of machine load affects
-    all of them alike.
-    """
-    times: dict[str, list[float]] = {name: [] for name in calls}
-    for func in calls.values():
-        func()  # warm the caches
-    for _ in range(repeat):
-        for name, func in calls.items():
-            times[name].append(timeit.timeit(func, number=number) / number * 1e6)
-    return {name: statistics.median(t) for name, t in times.items()}
-
-
-def load(package: str, profile: str):
+def load(package: str, cls: str, profile: str):
     params = {"contact.profile": profile}
     if profile == "table":
         params["contact.profile_file"] = "conical_0124.csv"
-    return importlib.import_module(f"{package}.bogie.model").Y32BogieModel(params)
+    return getattr(importlib.import_module(f"{package}.bogie.model"), cls)(params)
+
+
+def calls(package: str, profile: str) -> dict[str, tuple]:
+    """(function, x, u) per 'model/state/call' label."""
+    out = {}
+    for cls in MODELS:
+        model = load(package, cls, profile)
+        for state, (x, u) in states(model).items():
+            for name in ("derivatives", "outputs"):
+                out[f"{cls}/{state}/{name}"] = (getattr(model, name), x, u)
+    return out
+
+
+def cpu_per_call(functions: dict, number: int) -> dict[str, float]:
+    """CPU time [us] of one call of each function, from ``number`` calls."""
+    out = {}
+    for label, (fn, x, u) in functions.items():
+        t0 = time.process_time()
+        for _ in range(number):
+            fn(0.1, x, u)
+        out[label] = (time.process_time() - t0) / number * 1e6
+    return out
+
+
+def worker(profile: str, number: int) -> None:
+    """One repeat per line read on stdin, its timings as a JSON line on stdout."""
+    functions = calls("railcosim.fmus", profile)
+    for fn, x, u in functions.values():
+        fn(0.1, x, u)                                   # warm
+    print("ready", flush=True)
+    for _ in sys.stdin:
+        print(json.dumps(cpu_per_call(functions, number)), flush=True)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--number", type=int, default=2000, help="calls per timeit repeat")
-    parser.add_argument("--repeat", type=int, default=9, help="timeit repeats")
+    parser.add_argument("--number", type=int, default=1000, help="calls per repeat")
+    parser.add_argument("--repeat", type=int, default=5, help="repeats (median)")
     parser.add_argument("--profile", choices=("conical", "table"), default="conical",
                         help="contact.profile ('table': the bundled conical_0124.csv)")
     parser.add_argument("--baseline", type=Path, default=None,
                         help="directory of a copy of the fmus package to time as well")
+    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.worker:
+        worker(args.profile, args.number)
+        return
 
-    models = {"current": load("railcosim.fmus", args.profile)}
+    from railcosim.fmus.common import kernels
+    if not kernels.COMPILED:
+        sys.exit("the kernels are not compiled here (numba missing or RAILCOSIM_NUMBA=0)")
+    functions = calls("railcosim.fmus", args.profile)
     if args.baseline is not None:
         sys.path.insert(0, str(args.baseline.resolve().parent))
-        models = {"baseline": load(args.baseline.name, args.profile), **models}
-
-    print(f"Y32BogieModel ({args.profile} profile), median of {args.repeat} x {args.number} "
-          "calls [us per call]")
-    print(f"{'state':10s} {'model':10s} {'derivatives':>12s} {'outputs':>10s}")
-    for state in ("centred", "flange"):
-        calls, results = {}, {}
-        for label, model in models.items():
-            x, u = states(model)[state]
-            calls[label, "derivatives"] = partial(model.derivatives, 0.1, x, u)
-            calls[label, "outputs"] = partial(model.outputs, 0.1, x, u)
-            results[label] = (model.derivatives(0.1, x, u), model.outputs(0.1, x, u))
-        median = time_calls(calls, args.number, args.repeat)
-        for label in models:
-            print(f"{state:10s} {label:10s} {median[label, 'derivatives']:12.1f} "
-                  f"{median[label, 'outputs']:10.1f}")
-        if "baseline" in results:
-            for k, name in enumerate(("derivatives", "outputs")):
-                old, new = results["baseline"][k], results["current"][k]
-                diff = np.abs(new - old)
-                rel = np.max(diff / np.maximum(np.abs(old), 1e-300))
-                print(f"{'':10s} {name} vs baseline: max abs {np.max(diff):.3g}, "
-                      f"max rel {rel:.3g}")
+        base = calls(args.baseline.name, args.profile)
+        for label, (fn, x, u) in base.items():
+            new = functions[label][0](0.1, x, u)
+            old = fn(0.1, x, u)
+            rel = np.max(np.abs(new - old)) / max(np.max(np.abs(old)), 1e-300)
+            print(f"{label}: current vs baseline, max|a-b|/max|b| = {rel:.3g}")
+    for fn, x, u in functions.values():
+        fn(0.1, x, u)                                   # compile or load the kernels
+    sub = subprocess.Popen(
+        [sys.executable, __file__, "--worker", "--profile", args.profile,
+         "--number", str(args.number)], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+        text=True, env={**os.environ, "RAILCOSIM_NUMBA": "0"})
+    assert sub.stdout.readline().strip() == "ready"
+    times: dict[str, dict[str, list[float]]] = {"compiled": {}, "interpreted": {},
+                                                 "baseline": {}}
+    for _ in range(args.repeat):
+        for label, value in cpu_per_call(functions, args.number).items():
+            times["compiled"].setdefault(label, []).append(value)
+        sub.stdin.write("go\n")
+        sub.stdin.flush()
+        for label, value in json.loads(sub.stdout.readline()).items():
+            times["interpreted"].setdefault(label, []).append(value)
+        if args.baseline is not None:
+            for label, value in cpu_per_call(base, args.number).items():
+                times["baseline"].setdefault(label, []).append(value)
+    sub.stdin.close()
+    sub.wait()
+    median = {mode: {k: statistics.median(v) for k, v in t.items()}
+              for mode, t in times.items()}
+    print(f"CPU time per call [us], median of {args.repeat} x {args.number} calls, "
+          f"{args.profile} profile")
+    head = f"{'model':15s} {'state':8s} {'call':12s} {'compiled':>9s} {'interpreted':>12s} " \
+           f"{'ratio':>7s}"
+    print(head + (f" {'baseline':>9s}" if args.baseline is not None else ""))
+    for label in functions:
+        cls, state, name = label.split("/")
+        c, i = median["compiled"][label], median["interpreted"][label]
+        line = f"{cls:15s} {state:8s} {name:12s} {c:9.1f} {i:12.1f} {i / c:7.1f}"
+        if args.baseline is not None:
+            line += f" {median['baseline'][label]:9.1f}"
+        print(line)
 
 
 if __name__ == "__main__":

@@ -54,24 +54,28 @@ default scenario it moves the linear critical speed by +0.04 m/s (cone, kalker-e
 (its contact angle does not turn with the shift), the linearised profile
 W / ((R - R') cos^3 delta0) (``railcosim.fmus.common.contact``).
 
-Layout (the hot path of the bogie FMU: few, small numpy operations)
--------------------------------------------------------------------
-The two contact points of every wheel are evaluated together: each per-point quantity is
-a (2, n_wheels) array, row 0 the tread and row 1 the flange, and the wheel's kinematics
-enter both rows.  A flange out of contact has zero overlap, hence zero normal force and
-zero creep coefficients, and adds nothing to its wheel's forces.
+Layout (the hot path of the bogie FMU: one compiled kernel)
+-----------------------------------------------------------
+The equations above are ``kernels.contact_wheels`` (compiled with numba where available,
+the same function interpreted otherwise): a loop over the wheels and over their two contact
+points, tread and flange.  A flange out of contact has zero overlap, hence zero normal force
+and zero creep coefficients, and adds nothing to its wheel's forces.  This class packs the
+parameters into the kernel's constant arrays once (``kernel_arguments``) and keeps the
+public API.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..common.contact import (ContactData, ConicalFlangedProfile, LinearisedFlangedProfile,
-                              TabulatedProfile)
+from ..common.contact import (HERTZ_TABLE, KALKER_TABLE, ConicalFlangedProfile,
+                              LinearisedFlangedProfile, TabulatedProfile)
 from ..common.criteria import nadal_limit
-from ..common.creep import KALKER_SATURATIONS, PolachParameters, canonical_law, creep_law
+from ..common.creep import KALKER_SATURATIONS, LAW_CODES, PolachParameters, canonical_law
+from .kernels import CI_FIELDS, CR_FIELDS, DIAG_ROWS, PROFILE_CODES, contact_wheels
 
 #: Rows of the ``wheels`` array of :meth:`WheelRailContact.evaluate`: the wheelset's
 #: coordinates and rates at each wheel, then the wheel's spin rate perturbation beta'.
@@ -121,7 +125,6 @@ class WheelRailContact:
             p["contact.polach_k_a"], p["contact.polach_k_s"], p["contact.polach_mu0"],
             p["contact.polach_friction_ratio"], p["contact.polach_friction_decay"])
         self.kappa = p["contact.creepage_coefficient"]
-        self._creep = creep_law(self.law, self.kappa, self.polach)
         self.creep_factor = p["contact.creep_factor"]
         # the 3-D terms beyond Mazilu 2009 eqs 16-18 (module docstring, "Terms")
         self.roll_rate_creepage = bool(p["contact.roll_rate_creepage"])
@@ -151,28 +154,48 @@ class WheelRailContact:
         flange = self.profile.flange
         self.nadal = nadal_limit(flange.angle, self.mu)
         self.unloaded = p["derailment.unload_fraction"] * self.axle_load / 2.0
-
-        # constants of the (2, n_wheels) point arrays (module docstring)
+        self.kernel_arguments = self._kernel_arguments(p["contact.profile"])
         n = self.side.size
-        self._both = np.tile(np.arange(n), (2, 1))     # a wheel's column, for both points
-        self._s = self.side[self._both]
-        self._se = self._s * self.e                    # s e: lateral arm of the wheel
-        self._se_wheel = self.side * self.e
-        self._minus_se_wheel = -self._se_wheel
-        self._sin_flange = np.sin(flange.angle)        # overlap -> approach normal to the flange
-        # rolling radius, contact angle and contact data of both points (work arrays, never
-        # returned): the tread row is refreshed from the profile at each call, the flange row
-        # is constant.  The creep factor is folded into the Kalker coefficients.
-        self._radius = np.empty((2, n))
-        self._radius[1] = flange.rolling_radius
-        self._angle = np.empty((2, n))
-        self._angle[1] = flange.angle
-        self._data_factor = np.array([1.0] * 5 + [self.creep_factor] * 4)[:, None]
-        self._data = np.empty((len(ContactData._fields), 2, n))
-        self._data[:, 1] = self._data_factor * np.array(flange.contact)[:, None]
-        self._tread_data = None          # the tread ContactData copied into self._data
-        self._tread_angle = None         # the tread contact angles copied into self._angle
-        self._point_data = None          # ContactData of both points: views of self._data
+        self._forces = np.empty((5, n))          # work arrays of the kernel
+        self._spin_torque = np.empty(n)
+        self._diag = np.empty((len(DIAG_ROWS), n))
+
+    def _kernel_arguments(self, profile_name: str) -> tuple:
+        """The constants of ``kernels.contact_wheels`` after ``mu``: (ci, cr, side, flange,
+        tread, polach, tables) (``kernels`` module docstring)."""
+        prof = self.profile
+        flange = prof.flange
+        # the creep factor is folded into the Kalker coefficients (fields 5-8)
+        factor = np.array([1.0] * 5 + [self.creep_factor] * 4)
+        flange_data = factor * np.array(flange.contact, dtype=float)
+        code = PROFILE_CODES[profile_name]
+        has_drop = False
+        cr = dict.fromkeys(CR_FIELDS, 0.0)
+        cr.update(r0=self.r0, half_gauge=self.e, v_min=self.v_min, kappa=self.kappa,
+                  sin_flange=np.sin(flange.angle), flange_clearance=flange.clearance,
+                  flange_radius=flange.rolling_radius, flange_angle=flange.angle,
+                  creep_factor=self.creep_factor)
+        table = (np.zeros(1), np.zeros((1, 1)), np.zeros((1, 1)))
+        if code == 2:
+            tread_data = np.zeros(9)
+            table = prof.kernel_table
+            has_drop = prof.has_drop
+            cr["drop_at_zero"] = prof.drop_at_zero
+        else:
+            centred = prof.tread(np.zeros(1))
+            tread_data = factor * np.array([float(v[0]) for v in centred.contact])
+            cr.update(conicity=prof.conicity, tread_angle=prof.contact_angle)
+            if code == 1:
+                low, high = prof.shift_range
+                cr.update(angle_slope=prof.contact_angle_slope, shift_low=low,
+                          shift_high=high, tan_tread_angle=math.tan(prof.contact_angle))
+        ci = np.array([LAW_CODES[canonical_law(self.law)], code, self.roll_rate_creepage,
+                       self.contact_plane_projection, self.lateral_force_load_transfer,
+                       self.spin_moment, has_drop], dtype=np.int64)
+        assert ci.size == len(CI_FIELDS)
+        return (ci, np.array([float(cr[k]) for k in CR_FIELDS]), self.side, flange_data,
+                tread_data, np.array(self.polach, dtype=float),
+                (*table, *HERTZ_TABLE, *KALKER_TABLE))
 
     @staticmethod
     def flange_arguments(p: dict) -> dict:
@@ -216,102 +239,6 @@ class WheelRailContact:
                 "normal_force": float(normal[0]), "semi_axes": (a, b),
                 "f11": f[0], "f22": f[1], "f23": f[2], "f33": f[3], "kappa": kappa}
 
-    def _update_tread(self, tread) -> None:
-        """Copy the tread geometry into row 0 of the point arrays.
-
-        A conical profile returns the same read-only ContactData and contact angles for
-        every shift, so their copies are kept; a linearised one the same ContactData with new
-        angles; a tabulated one new data at every call.
-        """
-        self._radius[0] = tread.rolling_radius
-        if tread.contact is not self._tread_data:
-            self._tread_data = tread.contact
-            self._tread_angle = tread.contact_angle
-            self._angle[0] = tread.contact_angle
-            self._data[:, 0] = self._data_factor * np.array(tread.contact)
-            self._point_data = ContactData(*self._data)   # (a copied model shares no views)
-        elif tread.contact_angle is not self._tread_angle:
-            self._tread_angle = tread.contact_angle
-            self._angle[0] = tread.contact_angle
-
-    def _points(self, wheels: np.ndarray, rails: np.ndarray, speed: float,
-                curvature: np.ndarray | None = None, mu: float | None = None):
-        """Forces and creepages at both contact points of every wheel, (2, n_wheels) each;
-        ``curvature`` [1/m] per wheel (None: straight track), ``mu`` the friction
-        coefficient (None: contact.friction)."""
-        s = self._s
-        v_ref = max(abs(speed), self.v_min)
-        _, y, z, roll, yaw, vx, vy, vz, vroll, vyaw, spin = wheels.take(self._both, axis=1)
-        rail_y, rail_z, rail_vy, rail_vz, rail_roll = rails.take(self._both, axis=1)
-        shift = s * (y - rail_y)
-        tread = self.profile.tread(shift[0])
-        self._update_tread(tread)
-        radius, data = self._radius, self._point_data
-        d = self._angle + s * rail_roll
-        cos_d, sin_d = np.cos(d), np.sin(d)
-        s_sin_d = s * sin_d    # s = +/-1, so (s a) sin d and a (s sin d) are the same number
-
-        # normal forces: tread penetration, flange overlap
-        r_t = tread.rolling_radius
-        z_contact = z[0] + self._se_wheel * roll[0] - tread.drop
-        tread_approach = (rail_z[0] - z_contact) * cos_d[0]
-        flange_approach = (shift[1] - self.profile.flange.clearance) * self._sin_flange
-        normal = data.normal_force(np.array((tread_approach, flange_approach)))
-
-        # creepages
-        omega = speed / self.r0 + spin
-        vx_base = speed + vx - self._se * vyaw
-        if curvature is not None:
-            track_yaw_rate = speed * curvature[self._both]       # V k, both points
-            vx_base = vx_base - self._se * track_yaw_rate         # V (1 - s e k)
-            vyaw = vyaw + track_yaw_rate
-        v_lat = vy - speed * yaw - rail_vy
-        v_vert = vz + self._se * vroll - rail_vz
-        xi_x = (vx_base - radius * omega) / v_ref
-        if self.roll_rate_creepage:
-            v_lat = v_lat + radius * vroll
-        if self.contact_plane_projection:
-            xi_y = (v_lat * cos_d + v_vert * s_sin_d) / v_ref
-        else:
-            xi_y = v_lat / v_ref
-        xi_sp = (vyaw * cos_d - omega * s_sin_d) / v_ref
-
-        # creep and normal forces in the track frame
-        f11, f22, f23, f33 = data.creep_coefficients(normal)
-        tx, ty = self._creep(f11, f22, f23, xi_x, xi_y, xi_sp, normal,
-                             self.mu if mu is None else mu, v_ref)
-        fy = ty * cos_d - normal * s_sin_d
-        fz = normal * cos_d + ty * s_sin_d
-        if self.spin_moment:
-            self._spin_yaw = self._spin_moment(f11, f22, f23, f33, xi_x, xi_y, xi_sp, tx,
-                                               ty) * cos_d
-        return tx, fy, fz, normal, xi_x, xi_y, xi_sp, r_t
-
-    @staticmethod
-    def _spin_moment(f11, f22, f23, f33, xi_x, xi_y, xi_sp, tx, ty):
-        """Kalker's linear spin moment about the contact normal, f23 xi_y - f33 phi [N.m]
-        (with F_y = -f22 xi_y - f23 phi), scaled by the ratio of the saturated to the linear
-        creep force resultant (the reduction the law applied to the forces)."""
-        linear = np.hypot(f11 * xi_x, f22 * xi_y + f23 * xi_sp)
-        saturated = np.hypot(tx, ty)
-        ratio = np.divide(saturated, linear, out=np.ones_like(linear), where=linear > 0.0)
-        return ratio * (f23 * xi_y - f33 * xi_sp)
-
-    def _wheel_loads(self, tx, fy, fz):
-        """Generalised forces (5, n_wheels) of every wheel on its wheelset (x, y, z, roll,
-        yaw) and its spin torque about the axle, from the forces at its two points."""
-        rx, ry = self._radius * tx, self._radius * fy      # moment arms: the rolling radii
-        spin_torque = -(rx[0] + rx[1])
-        tx, fy, fz = tx[0] + tx[1], fy[0] + fy[1], fz[0] + fz[1]   # tread + flange
-        roll = self._se_wheel * fz
-        if self.lateral_force_load_transfer:
-            roll = roll + (ry[0] + ry[1])
-        yaw = self._minus_se_wheel * tx
-        if self.spin_moment:
-            yaw = yaw + self._spin_yaw[0] + self._spin_yaw[1]
-        generalised = np.array((tx, fy, fz, roll, yaw))
-        return generalised, spin_torque
-
     def wheel_loads(self, wheels: np.ndarray, rails: np.ndarray, speed: float,
                     curvature: np.ndarray | None = None,
                     mu: float | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -323,25 +250,37 @@ class WheelRailContact:
         design curvature at each wheel (None: straight track); ``mu`` the friction
         coefficient of the creep law (None: contact.friction).
         """
-        tx, fy, fz, *_ = self._points(wheels, rails, speed, curvature, mu)
-        return self._wheel_loads(tx, fy, fz)
+        self._run(wheels, rails, speed, curvature, mu)
+        return self._forces.copy(), self._spin_torque.copy()
+
+    def _run(self, wheels, rails, speed, curvature, mu) -> None:
+        """The kernel into the work arrays."""
+        n = self.side.size
+        k = np.zeros(n) if curvature is None else np.asarray(curvature, dtype=float)
+        contact_wheels(np.ascontiguousarray(wheels, dtype=float),
+                       np.ascontiguousarray(rails, dtype=float), float(speed), k,
+                       self.mu if mu is None else float(mu), *self.kernel_arguments,
+                       self._forces, self._spin_torque, self._diag)
 
     def evaluate(self, wheels: np.ndarray, rails: np.ndarray, speed: float,
                  curvature: np.ndarray | None = None, mu: float | None = None) -> ContactResult:
         """Forces and diagnostics of every wheel (arguments as for :meth:`wheel_loads`)."""
-        tx, fy, fz, normal, xi_x, xi_y, xi_sp, r_t = self._points(wheels, rails, speed,
-                                                                  curvature, mu)
-        generalised, spin_torque = self._wheel_loads(tx, fy, fz)
-        fy, fz = generalised[1], generalised[2]
-        n_t, n_f = normal
+        self._run(wheels, rails, speed, curvature, mu)
+        return self.result(self._forces, self._spin_torque, self._diag)
+
+    def result(self, forces: np.ndarray, spin_torque: np.ndarray,
+               diag: np.ndarray) -> ContactResult:
+        """The ContactResult of the kernel's (5, n_wheels) ``forces``, ``spin_torque`` and
+        ``diag`` (rows ``kernels.DIAG_ROWS``), copied."""
+        fy, fz = forces[1].copy(), forces[2].copy()
+        n_t, n_f, xi_x, xi_y, xi_sp, r_t = diag.copy()
         guiding = -self.side * fy
-        load = fz
-        y_over_q = guiding / np.maximum(load, 1.0)
+        y_over_q = guiding / np.maximum(fz, 1.0)
         nadal_ratio = y_over_q / self.nadal
         unloaded = bool((n_t < self.unloaded).any())
-        return ContactResult(generalised.T, spin_torque, -fy, -fz, n_t, n_f, guiding, load,
-                             y_over_q, nadal_ratio, (n_f > 0.0).astype(float), xi_x[0],
-                             xi_y[0], xi_sp[0], r_t, unloaded)
+        return ContactResult(forces.T.copy(), spin_torque.copy(), -fy, -fz, n_t, n_f,
+                             guiding, fz, y_over_q, nadal_ratio, (n_f > 0.0).astype(float),
+                             xi_x, xi_y, xi_sp, r_t, unloaded)
 
     def y_over_q(self, forces: np.ndarray) -> np.ndarray:
         """Y/Q of every wheel from its (5, n_wheels) generalised forces (``wheel_loads``)."""

@@ -57,12 +57,14 @@ import dataclasses
 
 import numpy as np
 
-from ..common.adhesion import adhesion_coefficient
+from ..common.adhesion import ADHESION_LAWS
 from ..common.criteria import SlidingMean
 from ..common.model import Model, Parameter, ParameterError, StateGroup, Variable
 from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
 from .interface import RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
+from .kernels import (DIAG_ROWS, FRICTION_CODES, MI_FIELDS, MR_FIELDS, bogie_rates, friction,
+                      motion)
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
 from .suspension import FRAME_DOF, WHEELSET_DOF, primary_matrices
 
@@ -127,17 +129,6 @@ class BogieModel(Model):
         self._ispin = N_FRAME + N_WS * nw + np.arange(2 * nw)
         iq = [ws0 + k for k in range(N_WS)]
         self._iwheels = np.array(iq + [i + self.n_q for i in iq] + [self._ispin + self.n_q])
-        # generalised forces of the wheelsets from the (5, n_wheels) forces of the contact:
-        # the sum over each wheelset's two wheels (a 0/1 matrix) minus the static axle load
-        self._sum_wheels = np.zeros((nw, N_WS, N_WS, nw, 2))
-        for i in range(nw):
-            for d in range(N_WS):
-                self._sum_wheels[i, d, d, i, :] = 1.0
-        self._sum_wheels = self._sum_wheels.reshape(N_WS * nw, N_WS * 2 * nw)
-        self._axle_loads = np.zeros((nw, N_WS))
-        self._axle_loads[:, WHEELSET_DOF.index("z")] = self.contact.axle_load
-        self._axle_loads = self._axle_loads.reshape(-1)
-        self._static_z = self._static_wheelset_z()   # wheelset z at equilibrium [m]
         # curving: indices of the wheelsets' lateral and yaw coordinates and roll, lateral
         # masses feeling the uncompensated acceleration (frame with its carried share)
         ws = N_FRAME + N_WS * np.arange(nw)
@@ -146,11 +137,59 @@ class BogieModel(Model):
         carried = nw * (self.contact.axle_load / GRAVITY - p["wheelset.mass"])
         self._frame_lateral_mass = p["frame.mass"] + p["static.carried_lateral_share"] * max(
             carried - p["frame.mass"], 0.0)
+        self._kernel_constants()
+        self._static_z = self._static_wheelset_z()   # wheelset z at equilibrium [m]
         # the equilibrium about which the linear forces act (wheelset z at the static
-        # penetration)
-        self.equilibrium = np.zeros(2 * self.n_q)
+        # penetration); the kernel reads this very array
+        self.equilibrium[:] = 0.0
         for i in range(self.n_wheelsets):
             self.equilibrium[N_FRAME + N_WS * i + 2] = self._static_z
+
+    def _kernel_constants(self) -> None:
+        """Pack the constants of ``kernels.bogie_rates`` (its docstring) once: the input
+        positions from the interface's own accessors applied to 0, 1, 2, ..."""
+        p, io, nw = self.p, self.io, self.n_wheelsets
+        if self._friction_law not in FRICTION_CODES:
+            raise ParameterError(f"parameter 'contact.friction_law' = {self._friction_law!r} "
+                                 "is unknown; allowed: "
+                                 + ", ".join(repr(k) for k in ADHESION_LAWS))
+        at = np.arange(len(self.input_specs), dtype=float)
+
+        def positions(values):
+            return np.ascontiguousarray(np.rint(values), dtype=np.int64)
+
+        mi = {"n_wheelsets": nw, "n_q": self.n_q, "carbody": int(self.carbody),
+              "friction_law": FRICTION_CODES[self._friction_law],
+              "carbody_start": int(io.carbody(at)[0]), "frame_start": int(io.frame_loads(at)[0]),
+              "drive_start": int(io.drive_torques(at)[0])}
+        mr = {"speed": self.speed, "start_position": p["start_position"],
+              "gyro_per_speed": self._gyro_per_speed,
+              "frame_lateral_mass": self._frame_lateral_mass,
+              "wheelset_mass": p["wheelset.mass"], "axle_load": self.contact.axle_load,
+              "friction": self.contact.mu, "adhesion_factor": p["contact.adhesion_factor"]}
+        self._mi = np.array([mi[k] for k in MI_FIELDS], dtype=np.int64)
+        self._mr = np.array([float(mr[k]) for k in MR_FIELDS])
+        self.equilibrium = np.zeros(2 * self.n_q)
+        index = (positions(self._iwheels), positions(io.rails(at)), positions(io.curvature(at)),
+                 positions(io.cant(at)), positions(2.0 * io.wheel_drive_torques(at)),
+                 positions(self._ws_lat), positions(self._ws_roll), positions(self._ws_yaw))
+        arrays = (self.equilibrium, self._mass, np.ascontiguousarray(self._linear),
+                  np.ascontiguousarray(self._motor), self._inertial,
+                  np.ascontiguousarray(self.x_axles, dtype=float))
+        nwh = 2 * nw
+        self._work = (np.empty((len(self._iwheels), nwh)), np.empty((len(RAIL_ROWS), nwh)),
+                      np.empty(nwh), np.empty((5, nwh)), np.empty(nwh),
+                      np.empty((len(DIAG_ROWS), nwh)), np.empty(3))
+        self._kernel_args = (self._mi, self._mr, index, arrays, self.contact.kernel_arguments,
+                             *self._work)
+
+    def _rates(self, t, x, u) -> np.ndarray:
+        """[velocities, accelerations] at (t [s], x, u): one call of ``kernels.bogie_rates``,
+        which also leaves the contact's arguments (wheels, rails, curvature per wheel), the
+        wheel forces, spin torques, diagnostics and (speed, position, friction) in
+        ``self._work``."""
+        return bogie_rates(float(t), np.asarray(x, dtype=float), np.asarray(u, dtype=float),
+                           *self._kernel_args)
 
     def _static_wheelset_z(self) -> float:
         """Wheelset height [m] at which the contact carries the static axle load on a centred,
@@ -215,8 +254,8 @@ class BogieModel(Model):
         return tuple(groups)
 
     def _declare_output_dependencies(self) -> dict[str, tuple[str, ...]]:
-        """Direct feed-through of ``outputs`` (``_evaluate``, ``contact_forces``), for every
-        parameter value.
+        """Direct feed-through of ``outputs`` (``kernels.bogie_rates``, ``contact_forces``),
+        for every parameter value.
 
         Wheel w (axle i, side s) sees its rail (``axle{i}.{s}.rail_*``), the track roll and
         the design curvature of its axle and the running speed, which is
@@ -465,17 +504,16 @@ class BogieModel(Model):
 
     def motion(self, t: float, u: np.ndarray) -> tuple[float, float, float]:
         """Running speed V [m/s], acceleration [m/s2] and track position of the bogie
-        centre [m] at time ``t`` [s]: the constant speed, or the car body's."""
-        if self.carbody:
-            speed, accel, position = self.io.carbody(u)
-            return float(speed), float(accel), float(position) + self.p["start_position"]
-        return self.speed, 0.0, self.p["start_position"] + self.speed * t
+        centre [m] at time ``t`` [s]: the constant speed, or the car body's
+        (``kernels.motion``)."""
+        speed, accel, position = motion(float(t), np.asarray(u, dtype=float), self._mi,
+                                        self._mr)
+        return float(speed), float(accel), float(position)
 
     def friction(self, speed: float) -> float:
-        """Friction coefficient [1] of the creep law at ``speed`` [m/s]."""
-        if self._friction_law == "constant":
-            return self.contact.mu
-        return adhesion_coefficient(speed, self._friction_law, self.p["contact.adhesion_factor"])
+        """Friction coefficient [1] of the creep law at ``speed`` [m/s]
+        (``contact.friction_law``, ``kernels.friction``)."""
+        return float(friction(float(speed), self._mi[3], self._mr[6], self._mr[7]))
 
     def initial_state(self) -> np.ndarray:
         """The static equilibrium, with the frame and the wheelsets shifted laterally by
@@ -496,60 +534,15 @@ class BogieModel(Model):
         return x
 
     # -- equations -----------------------------------------------------------------------
-    def _evaluate(self, t: float, x: np.ndarray, u: np.ndarray, diagnostics: bool):
-        """Accelerations, the ContactResult with ``diagnostics`` (else None), the
-        (5, n_wheels) wheel forces and the motion: speed [m/s], position [m], friction
-        coefficient [1]."""
-        io = self.io
-        speed, accel, position = self.motion(t, u)
-        mu = self.friction(speed)
-        wheels, rails = x[self._iwheels], io.rails(u)
-        kappa, cant = io.curvature(u), io.cant(u)
-        curved = bool(kappa.any() or cant.any())
-        k_wheel = np.repeat(kappa, 2) if curved else None
-        if diagnostics:
-            wheel = self.contact.evaluate(wheels, rails, speed, k_wheel, mu)
-            forces, spin_torque = wheel.wheelset_forces.T, wheel.spin_torque
-        else:
-            wheel = None
-            forces, spin_torque = self.contact.wheel_loads(wheels, rails, speed, k_wheel, mu)
-        # generalised forces: frame loads; per wheelset the sum over its two wheels of
-        # x, y, z, roll, yaw, minus the static load; the wheels' spin torques
-        per_ws = self._sum_wheels @ forces.reshape(-1) - self._axle_loads
-        torques = io.drive_torques(u)
-        gen = np.concatenate((io.frame_loads(u), per_ws,
-                              spin_torque + io.wheel_drive_torques(u)))
-        if torques.any():
-            gen += self._motor @ torques
-        gyro = self._gyro_per_speed * speed
-        if self.carbody and accel:
-            gen += self._inertial * accel
-        nqv = 2 * self.n_q
-        q = x[:nqv] - self.equilibrium[:nqv]
-        if curved:
-            q = q.copy()
-            q[self._ws_lat] += 0.5 * kappa * self.x_axles ** 2   # local track vs frame's
-            q[self._ws_yaw] += kappa * self.x_axles
-            a_nc = speed ** 2 * kappa * np.cos(cant) + GRAVITY * np.sin(cant)
-            gen[FRAME_DOF.index("y")] -= self._frame_lateral_mass * a_nc.mean()
-            gen[self._ws_lat] -= self.p["wheelset.mass"] * a_nc
-            gen[self._ws_roll] += gyro * speed * kappa
-        acc = self._linear @ q + gen / self._mass
-        if self.carbody:
-            # gyroscopic coupling at the car body's speed (eqs 9, 11 of Mazilu 2009)
-            v = x[self.n_q:nqv]
-            acc[self._ws_roll] += gyro * v[self._ws_yaw] / self._mass[self._ws_roll]
-            acc[self._ws_yaw] -= gyro * v[self._ws_roll] / self._mass[self._ws_yaw]
-        return acc, wheel, forces, (speed, position, mu)
+    # ``kernels.bogie_rates`` (the equations of the module docstring, compiled) through
+    # ``_rates``
 
     def derivatives(self, t, x, u):
         key = self._acc_key
         if key is not None and key[0] == t and np.array_equal(key[1], x) \
                 and np.array_equal(key[2], u):
-            acc = key[3]       # the accelerations ``outputs`` just computed at this point
-        else:
-            acc, _, _, _ = self._evaluate(t, x, u, diagnostics=False)
-        return np.concatenate((x[self.n_q:2 * self.n_q], acc))
+            return key[3].copy()   # the rates ``outputs`` just computed at this point
+        return self._rates(t, x, u)
 
     def _distance_run(self, position: float) -> float:
         """Track distance [m] run at ``position`` [m]: that of the sliding mean's newest
@@ -559,13 +552,18 @@ class BogieModel(Model):
         return self._y_over_q_mean.distance + abs(position - self._mean_position)
 
     def outputs(self, t, x, u):
-        acc, wheel, _, motion = self._evaluate(t, x, u, diagnostics=True)
+        rates = self._rates(t, x, u)
+        acc = rates[self.n_q:]
+        wheels, rails, k_wheel, *_, point = self._work
+        motion = (float(point[0]), float(point[1]), float(point[2]))
+        # the diagnostics through the contact's own API (the same kernel at the same point)
+        wheel = self.contact.evaluate(wheels, rails, motion[0], k_wheel, motion[2])
         position = motion[1]
-        self._last_point = (t, x.copy(), np.array(u, dtype=float), position,
+        self._last_point = (t, np.array(x, dtype=float), np.array(u, dtype=float), position,
                             wheel.y_over_q.copy())
-        # the derivatives at this very point need the same accelerations (the monolithic
-        # right-hand side asks for both): kept, keyed on the exact (t, x, u)
-        self._acc_key = (t, self._last_point[1], self._last_point[2], acc)
+        # the derivatives at this very point need the same rates (the monolithic right-hand
+        # side asks for both): kept, keyed on the exact (t, x, u)
+        self._acc_key = (t, self._last_point[1], self._last_point[2], rates)
         # the sliding mean with the present point as its newest sample (not yet accepted)
         mean = self._y_over_q_mean.mean_with(self._distance_run(position), wheel.y_over_q)
         wheel.y_over_q_mean = mean
@@ -583,7 +581,9 @@ class BogieModel(Model):
                 and np.array_equal(last[2], u)):
             position, y_over_q = last[3], last[4]
         else:
-            _, _, forces, (_, position, _) = self._evaluate(t, x, u, diagnostics=False)
+            self._rates(t, x, u)
+            forces, point = self._work[3], self._work[-1]
+            position = float(point[1])
             y_over_q = self.contact.y_over_q(forces)
         self._y_over_q_mean.update(self._distance_run(position), y_over_q)
         self._mean_position = position

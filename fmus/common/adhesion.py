@@ -18,6 +18,7 @@ standstill.
 
 from __future__ import annotations
 
+from .kernels import kernel
 from .model import ParameterError
 
 #: Allowed values of an adhesion-law string parameter.
@@ -27,8 +28,10 @@ ADHESION_LAWS = ("constant", "curtius-kniffler")
 CURTIUS_KNIFFLER_STANDSTILL = 0.161 + 7.5 / 44.0
 
 
+@kernel
 def curtius_kniffler(speed: float) -> float:
-    """Curtius-Kniffler adhesion coefficient [1] at ``speed`` [m/s] (Dumitru et al.)."""
+    """Curtius-Kniffler adhesion coefficient [1] at ``speed`` [m/s] (Dumitru et al.); a
+    compiled kernel (the bogie's friction law calls it from its own)."""
     return 0.161 + 7.5 / (3.6 * abs(speed) + 44.0)
 
 

@@ -98,6 +98,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .kernels import kernel
 from .model import ParameterError
 from .tables import TableError, read_table
 
@@ -456,6 +457,92 @@ def kalker_coefficients(a, b):
     return gab * c11, gab * c22, gab * np.sqrt(ab) * c23, gab * ab * c33
 
 
+# ------------------------------------------------- the same at one point, compiled kernels
+#: The import-time Hertz table of ``contact_data`` as (nodes, values, slopes) for
+#: :func:`point_contact_data`: ln m, ln n, ln r against ln(curvature ratio).
+HERTZ_TABLE = (_HERTZ.xp, _HERTZ.fp, np.ascontiguousarray(_HERTZ.slope))
+#: Kalker's table of :func:`kalker_coefficients` as (nodes, values, slopes, the (3, 2)
+#: table/asymptote scales at g = KALKER_TABLE_END) for :func:`point_contact_data`.
+KALKER_TABLE = (_KALKER.xp, _KALKER.fp, np.ascontiguousarray(_KALKER.slope),
+                np.ascontiguousarray(_ASYMPTOTE_SCALE))
+
+
+@kernel
+def table_interval(xp, x):
+    """Interval i of increasing nodes ``xp`` that holds ``x`` clamped to [xp[0], xp[-1]]
+    (the number of inner nodes <= x, as ``_Table``), and the clamped x."""
+    n = xp.shape[0]
+    x = min(max(x, xp[0]), xp[n - 1])
+    lo, hi = 0, n - 2
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if xp[mid] <= x:
+            lo = mid
+        else:
+            hi = mid - 1
+    return lo, x
+
+
+@kernel
+def kalker_asymptote(g, long_in_x):
+    """:func:`kalker_asymptotes` of one slenderness ``g`` (float) [1]: C11, C22, C23."""
+    nu = POISSON_RATIO
+    pi = math.pi
+    ln4 = math.log(4.0)
+    if long_in_x:
+        L = np.log(16.0 / g**2)
+        S = L - 2.0 * nu
+        W = (1.0 - nu) * L + 2.0 * nu
+        return (2.0 * pi / (S * g) * (1.0 + (3.0 - ln4) / S),
+                2.0 * pi / (g * W) * (1.0 + (1.0 - nu) * (3.0 - ln4) / W),
+                2.0 * pi / (3.0 * g**1.5 * ((1.0 - nu) * L - 2.0 + 4.0 * nu)))
+    return (pi**2 / (4.0 * (1.0 - nu)), 0.25 * pi**2,
+            pi * np.sqrt(g) / (3.0 * (1.0 - nu)) * (1.0 + nu * (np.log(16.0 / g) - 5.0)))
+
+
+@kernel
+def point_contact_data(A, B, hertz, kalker):
+    """:func:`contact_data` (the table path, ``exact=False``) of ONE point of curvature
+    sums A, B > 0 [1/m], for the compiled kernels: the nine fields of
+    :class:`ContactData` (A, B, C_h, a_ref, b_ref, f11_ref, f22_ref, f23_ref, f33_ref) as
+    floats.  ``hertz`` is :data:`HERTZ_TABLE`, ``kalker`` :data:`KALKER_TABLE`; every
+    operation is that of :func:`_hertz_mnr`, :func:`_ellipse` and
+    :func:`kalker_coefficients`, in the same order."""
+    hx, hf, hs = hertz
+    ratio = max(A, B) / min(A, B)
+    i, lx = table_interval(hx, np.log(ratio))
+    m = np.exp(hf[0, i] + hs[0, i] * (lx - hx[i]))
+    n = np.exp(hf[1, i] + hs[1, i] * (lx - hx[i]))
+    r = np.exp(hf[2, i] + hs[2, i] * (lx - hx[i]))
+    s = A + B
+    c = np.cbrt(3.0 * REFERENCE_LOAD / (4.0 * CONTACT_MODULUS * s))
+    if A <= B:
+        a, b = m * c, n * c
+    else:
+        a, b = n * c, m * c
+    ch = 4.0 * CONTACT_MODULUS / (3.0 * r * np.sqrt(r * s))
+    # Kalker's coefficients (kalker_coefficients)
+    kx, kf, ks, scales = kalker
+    g = a / b
+    long_in_x = g > 1.0
+    j, xg = table_interval(kx, 2.0 - 1.0 / g if long_in_x else g)
+    c11 = kf[0, j] + ks[0, j] * (xg - kx[j])
+    c22 = kf[1, j] + ks[1, j] * (xg - kx[j])
+    c23 = kf[2, j] + ks[2, j] * (xg - kx[j])
+    c33 = kf[3, j] + ks[3, j] * (xg - kx[j])
+    slender = min(g, 1.0 / g)
+    if slender < KALKER_TABLE_END:
+        a11, a22, a23 = kalker_asymptote(slender, long_in_x)
+        weight = slender / KALKER_TABLE_END
+        col = 1 if long_in_x else 0
+        c11 = a11 * (1.0 + (scales[0, col] - 1.0) * weight)
+        c22 = a22 * (1.0 + (scales[1, col] - 1.0) * weight)
+        c23 = a23 * (1.0 + (scales[2, col] - 1.0) * weight)
+    ab = a * b
+    gab = SHEAR_MODULUS * ab
+    return (A, B, ch, a, b, gab * c11, gab * c22, gab * np.sqrt(ab) * c23, gab * ab * c33)
+
+
 # ------------------------------------------------------------------------- contact data
 class ContactData(NamedTuple):
     """Normal-contact stiffness and creep data of contact points of fixed curvature.
@@ -780,6 +867,8 @@ flange_rail_transverse_radius : float
             self._shift_range = ((limit - angle) / k, (-limit - angle) / k)
         else:
             self._shift_range = (-math.inf, math.inf)
+        #: shifts [m] beyond which the end values hold (contact angle at +/- the flange angle)
+        self.shift_range = self._shift_range
         data = contact_data(*curvature_sums(r0, self.wheel_transverse_radius, rail, angle),
                             exact=True)
         self._scalar_contact = tuple(float(v) for v in data)
@@ -861,9 +950,14 @@ flange_rail_transverse_radius : float
         table = read_contact_functions(self.path)
         self.has_drop = table.shape[1] == 6
         self._table = _Table(table[:, 0], table[:, 1:].T)
+        #: the table for the compiled kernels: (shifts, rows of values, slopes), contiguous
+        self.kernel_table = (self._table.xp, np.ascontiguousarray(self._table.fp),
+                             np.ascontiguousarray(self._table.slope))
         at_zero = self._table(np.float64(0.0))
         r0 = float(at_zero[0])
         self._drop0 = float(at_zero[4]) if self.has_drop else 0.0   # drop 0 at shift 0
+        #: the table's contact drop at shift 0 [m] (0 without a drop column)
+        self.drop_at_zero = self._drop0
         super().__init__(r0, flange_clearance, flange_angle, flange_radius_offset,
                          flange_wheel_transverse_radius, flange_rail_transverse_radius)
 

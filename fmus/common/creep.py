@@ -58,10 +58,12 @@ direction of the linear force; every law stays below its friction limit mu N.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
 
+from .kernels import kernel
 from .model import ParameterError
 
 
@@ -217,6 +219,58 @@ def polach(f11, f22, xi_x, xi_y, normal_force, speed, parameters=POLACH_DRY, mu0
     f_jj = kalker * np.divide(1.0, s, out=np.zeros(s.shape), where=s > 0.0)
     scale = per_kalker * f_jj
     return -scale * xi_x, -scale * xi_y
+
+
+#: Integer code of each canonical law in the compiled kernels (:func:`creep_force`).
+LAW_CODES = {"kalker-eq18": 0, "kalker-johnson-vermeulen": 1, "mazilu-eq18": 2, "polach": 3}
+
+
+@kernel
+def creep_force(law, f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed, kappa,
+                polach_parameters):
+    """Creep forces (fx, fy) [N] of the rail on the wheel at ONE contact point by the law of
+    code ``law`` (:data:`LAW_CODES`): the scalar form of the laws above, for the compiled
+    kernels of the models (``kernels.kernel``).  The arguments are floats, as for
+    :func:`creep_law`'s function: f11, f22 [N], f23 [N.m], xi_x, xi_y [1], phi [1/m],
+    normal_force [N], mu [1], speed [m/s] (Polach's slip velocity is s V), ``kappa`` the
+    creepage coefficient of ``"mazilu-eq18"`` (0: from f11, f22) and
+    ``polach_parameters`` the float array (kA, kS, mu0, A, B [s/m]) of
+    :class:`PolachParameters` (mu0 = 0: ``mu``).  Every operation is the one of the
+    vectorised functions, in the same order, so both give the same numbers."""
+    load = max(normal_force, 0.0)
+    if law == 2:                                   # Mazilu 2009 eq 18, no spin
+        kappa_n = 0.5 * (f11 + f22) if kappa <= 0.0 else kappa * load
+        fx_lin = -(kappa_n * xi_x)
+        fy_lin = -(kappa_n * xi_y)
+        mu_n = mu * load
+        law = 0
+    elif law == 3:                                 # Polach 2005
+        k_a, k_s, mu_zero = polach_parameters[0], polach_parameters[1], polach_parameters[2]
+        ratio, decay = polach_parameters[3], polach_parameters[4]
+        if mu_zero <= 0.0:
+            mu_zero = mu
+        s = math.hypot(xi_x, xi_y)
+        mu_s = mu_zero * ((1.0 - ratio) * math.exp(-decay * s * abs(speed)) + ratio)
+        mu_n = mu_s * load
+        kalker = math.hypot(f11 * xi_x, f22 * xi_y)
+        positive = 1.0 if mu_n > 0.0 else 0.0
+        eps = 0.25 * math.pi * kalker * (1.0 / mu_n if mu_n > 0.0 else 0.0)
+        slip = k_s if eps < 1e-8 else math.atan(k_s * eps) / eps
+        per_kalker = positive * 0.5 * (k_a / (1.0 + (k_a * eps) ** 2) + slip)
+        f_jj = kalker * (1.0 / s if s > 0.0 else 0.0)
+        scale = per_kalker * f_jj
+        return -scale * xi_x, -scale * xi_y
+    else:                                          # Kalker's linear forces with spin
+        fx_lin = -(f11 * xi_x)
+        fy_lin = -(f22 * xi_y) - f23 * phi
+        mu_n = mu * load
+    positive = 1.0 if mu_n > 0.0 else 0.0
+    t = math.hypot(fx_lin, fy_lin) * (1.0 / mu_n if mu_n > 0.0 else 0.0)
+    if law == 0:                                   # eq 18's saturation
+        scale = positive / math.sqrt(1.0 + t * t)
+    else:                                          # Johnson-Vermeulen
+        scale = positive * (1.0 - t / 3.0 + t * t / 27.0 if t <= 3.0 else 1.0 / max(t, 3.0))
+    return fx_lin * scale, fy_lin * scale
 
 
 def canonical_law(law):

@@ -1,0 +1,329 @@
+"""The bogie's hot path as compiled kernels (issue 13): the wheel-rail contact of every wheel
+and the accelerations of every coordinate in one call.
+
+These are the equations of ``contact_forces`` (the module docstring there: geometry,
+normal forces, creepages, creep laws, the forces on the wheelset) and of ``model`` (the
+wheelset and frame equations of Mazilu 2009, eqs 1-11, with the primary suspension's linear
+matrix, the gyroscopic, curve, car-body and motor terms), written once in the subset of
+Python and numpy that numba compiles (``common.kernels.kernel``): plain floats, float and
+integer arrays, tuples of arrays; the law and the profile are small integer codes.  With
+numba absent or ``RAILCOSIM_NUMBA=0`` the same functions run interpreted.
+
+The constants are packed once when the model is built
+(``WheelRailContact.kernel_arguments``, ``BogieModel._build``):
+
+* ``ci`` (int64): :data:`CI_FIELDS`; ``cr`` (float64): :data:`CR_FIELDS`;
+* ``side`` (+1 left, -1 right per wheel), ``flange`` and ``tread`` (the nine fields of
+  ``ContactData`` with ``contact.creep_factor`` folded into the Kalker coefficients; the
+  tread's only used by the profiles of constant contact data), ``polach`` (kA, kS, mu0, A,
+  B);
+* ``tables``: (shifts, rows, slopes) of a tabulated profile (a one-node dummy for the
+  others), ``contact.HERTZ_TABLE`` and ``contact.KALKER_TABLE``.
+
+Per wheel (ws1 L, ws1 R, ws2 L, ...) ``diag`` holds the rows :data:`DIAG_ROWS`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..common.adhesion import curtius_kniffler
+from ..common.contact import point_contact_data, table_interval
+from ..common.creep import creep_force
+from ..common.kernels import kernel
+from ..common.units import GRAVITY
+
+#: Fields of the integer contact constants ``ci``.
+CI_FIELDS = ("law", "profile", "roll_rate_creepage", "contact_plane_projection",
+             "lateral_force_load_transfer", "spin_moment", "has_drop")
+#: Profile codes of ``ci[1]``.
+PROFILE_CODES = {"conical": 0, "linearised": 1, "table": 2}
+#: Fields of the float contact constants ``cr`` [SI].
+CR_FIELDS = ("r0", "half_gauge", "v_min", "kappa", "sin_flange", "flange_clearance",
+             "flange_radius", "flange_angle", "conicity", "tread_angle", "angle_slope",
+             "shift_low", "shift_high", "tan_tread_angle", "drop_at_zero", "creep_factor")
+#: Rows of the per-wheel diagnostics: tread and flange normal forces [N], the tread's
+#: creepages xi_x, xi_y [1], spin [1/m] and rolling radius [m].
+DIAG_ROWS = ("tread_normal", "flange_normal", "xi_x", "xi_y", "xi_sp", "rolling_radius")
+#: Fields of the integer model constants ``mi``.
+MI_FIELDS = ("n_wheelsets", "n_q", "carbody", "friction_law", "carbody_start",
+             "frame_start", "drive_start")
+#: Fields of the float model constants ``mr`` [SI].
+MR_FIELDS = ("speed", "start_position", "gyro_per_speed", "frame_lateral_mass",
+             "wheelset_mass", "axle_load", "friction", "adhesion_factor")
+#: Friction law codes of ``mi[3]`` (``contact.friction_law``).
+FRICTION_CODES = {"constant": 0, "curtius-kniffler": 1}
+
+
+@kernel
+def friction(speed, law, mu, factor):
+    """Friction coefficient [1] of the creep law at ``speed`` [m/s]: ``mu`` (law 0,
+    constant) or ``factor`` times Curtius-Kniffler's adhesion (law 1; ``common.adhesion``)."""
+    if law == 0:
+        return mu
+    return factor * curtius_kniffler(speed)
+
+
+@kernel
+def motion(t, u, mi, mr):
+    """Running speed V [m/s], acceleration [m/s2] and track position of the bogie centre [m]
+    at time ``t`` [s]: the constant speed, or the car body's inputs."""
+    if mi[2]:
+        c = mi[4]
+        return u[c], u[c + 1], u[c + 2] + mr[1]
+    return mr[0], 0.0, mr[1] + mr[0] * t
+
+
+@kernel
+def _tread(shift, ci, cr, tread, tables):
+    """Rolling radius [m], contact angle [rad], contact drop [m] and the nine contact data
+    (creep factor folded in) of the tread at ``shift`` [m] (``common.contact`` profiles)."""
+    profile = ci[1]
+    r0 = cr[0]
+    if profile == 0:                                  # cone
+        drop = cr[8] * shift
+        return (r0 + drop, cr[9], drop, tread[0], tread[1], tread[2], tread[3], tread[4],
+                tread[5], tread[6], tread[7], tread[8])
+    if profile == 1:                                  # Wickens' linearisation
+        u = min(max(shift, cr[11]), cr[12])
+        k = cr[10]
+        d0 = cr[9]
+        if k == 0.0:
+            angle = d0
+            drop = cr[13] * u
+        else:
+            half = 0.5 * k * u
+            angle = d0 + k * u
+            drop = -np.log1p(-2.0 * np.sin(d0 + half) * np.sin(half) / math.cos(d0)) / k
+        return (r0 + cr[8] * u, angle, drop, tread[0], tread[1], tread[2], tread[3],
+                tread[4], tread[5], tread[6], tread[7], tread[8])
+    xp, fp, slope = tables[0], tables[1], tables[2]   # tabulated contact functions
+    i, x = table_interval(xp, shift)
+    dx = x - xp[i]
+    radius = fp[0, i] + slope[0, i] * dx
+    angle = fp[1, i] + slope[1, i] * dx
+    wheel_curv = fp[2, i] + slope[2, i] * dx
+    rail_curv = fp[3, i] + slope[3, i] * dx
+    if ci[6]:
+        drop = fp[4, i] + slope[4, i] * dx - cr[14]
+    else:
+        drop = radius - r0
+    A = 0.5 * np.cos(angle) / radius
+    B = 0.5 * (wheel_curv + rail_curv)
+    d = point_contact_data(A, B, (tables[3], tables[4], tables[5]),
+                           (tables[6], tables[7], tables[8], tables[9]))
+    f = cr[15]                                         # contact.creep_factor
+    return (radius, angle, drop, d[0], d[1], d[2], d[3], d[4], f * d[5], f * d[6],
+            f * d[7], f * d[8])
+
+
+@kernel
+def contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, side, flange, tread, polach,
+                   tables, forces, spin_torque, diag):
+    """Forces of every wheel on its wheelset, ``forces`` (5, n_wheels): x, y, z [N], roll,
+    yaw [N.m], and its ``spin_torque`` [N.m] about the axle, filled in place; ``diag``
+    (len(DIAG_ROWS), n_wheels) too.
+
+    ``wheels`` (11, n_wheels) has the rows ``contact_forces.WHEEL_ROWS``, ``rails``
+    (5, n_wheels) the rows ``RAIL_ROWS``; ``speed`` [m/s] the running speed V;
+    ``curvature`` [1/m] the design curvature at each wheel; ``mu`` [1] the friction
+    coefficient.  Both contact points of a wheel, tread (0) and flange (1), as
+    ``contact_forces`` describes them."""
+    law, roll_rate, projection = ci[0], ci[2], ci[3]
+    transfer, spin_moment = ci[4], ci[5]
+    r0, e, v_min, kappa = cr[0], cr[1], cr[2], cr[3]
+    sin_flange, clearance, r_flange, a_flange = cr[4], cr[5], cr[6], cr[7]
+    v_ref = max(abs(speed), v_min)
+    omega0 = speed / r0
+    for w in range(side.shape[0]):
+        s = side[w]
+        se = s * e
+        y, z, roll, yaw = wheels[1, w], wheels[2, w], wheels[3, w], wheels[4, w]
+        vx, vy, vz, vroll, vyaw = wheels[5, w], wheels[6, w], wheels[7, w], wheels[8, w], \
+            wheels[9, w]
+        omega = omega0 + wheels[10, w]
+        rail_y, rail_z, rail_vy, rail_vz, rail_roll = rails[0, w], rails[1, w], rails[2, w], \
+            rails[3, w], rails[4, w]
+        shift = s * (y - rail_y)
+        geo = _tread(shift, ci, cr, tread, tables)
+        r_t, drop = geo[0], geo[2]
+        vx_base = speed + vx - se * vyaw
+        k = curvature[w]
+        if k != 0.0:
+            track_yaw_rate = speed * k                     # V k
+            vx_base = vx_base - se * track_yaw_rate         # V (1 - s e k)
+            vyaw = vyaw + track_yaw_rate
+        v_lat0 = vy - speed * yaw - rail_vy
+        v_vert = vz + se * vroll - rail_vz
+        sum_tx = 0.0
+        sum_fy = 0.0
+        sum_fz = 0.0
+        sum_rx = 0.0
+        sum_ry = 0.0
+        spin_yaw0 = 0.0
+        spin_yaw1 = 0.0
+        approach_base = 0.0
+        for p in range(2):
+            if p == 0:
+                radius, angle = r_t, geo[1]
+                hc, f11r, f22r, f23r, f33r = geo[5], geo[8], geo[9], geo[10], geo[11]
+                z_contact = z + se * roll - drop
+                approach_base = rail_z - z_contact
+            else:
+                radius, angle = r_flange, a_flange
+                hc, f11r, f22r, f23r, f33r = flange[2], flange[5], flange[6], flange[7], \
+                    flange[8]
+            d = angle + s * rail_roll
+            cos_d, sin_d = np.cos(d), np.sin(d)
+            s_sin_d = s * sin_d
+            if p == 0:
+                approach = approach_base * cos_d
+            else:
+                approach = (shift - clearance) * sin_flange
+            pen = max(approach, 0.0)
+            normal = hc * pen * np.sqrt(pen)
+            xi_x = (vx_base - radius * omega) / v_ref
+            v_lat = v_lat0
+            if roll_rate:
+                v_lat = v_lat + radius * vroll
+            if projection:
+                xi_y = (v_lat * cos_d + v_vert * s_sin_d) / v_ref
+            else:
+                xi_y = v_lat / v_ref
+            xi_sp = (vyaw * cos_d - omega * s_sin_d) / v_ref
+            sc = np.cbrt(max(normal, 0.0) / 1.0)      # ContactData.creep_coefficients
+            s2 = sc * sc
+            f11, f22, f23, f33 = f11r * s2, f22r * s2, f23r * s2 * sc, f33r * s2 * s2
+            tx, ty = creep_force(law, f11, f22, f23, xi_x, xi_y, xi_sp, normal, mu, v_ref,
+                                 kappa, polach)
+            fy = ty * cos_d - normal * s_sin_d
+            fz = normal * cos_d + ty * s_sin_d
+            if spin_moment:
+                # Kalker's spin moment, scaled by the saturation (contact_forces)
+                linear = np.hypot(f11 * xi_x, f22 * xi_y + f23 * xi_sp)
+                saturated = np.hypot(tx, ty)
+                ratio = saturated / linear if linear > 0.0 else 1.0
+                spin_yaw = ratio * (f23 * xi_y - f33 * xi_sp) * cos_d
+                if p == 0:
+                    spin_yaw0 = spin_yaw
+                else:
+                    spin_yaw1 = spin_yaw
+            if p == 0:
+                sum_tx, sum_fy, sum_fz = tx, fy, fz
+                sum_rx, sum_ry = radius * tx, radius * fy
+                diag[0, w] = normal
+                diag[2, w] = xi_x
+                diag[3, w] = xi_y
+                diag[4, w] = xi_sp
+                diag[5, w] = r_t
+            else:
+                sum_tx, sum_fy, sum_fz = sum_tx + tx, sum_fy + fy, sum_fz + fz
+                sum_rx, sum_ry = sum_rx + radius * tx, sum_ry + radius * fy
+                diag[1, w] = normal
+        spin_torque[w] = -sum_rx
+        forces[0, w] = sum_tx
+        forces[1, w] = sum_fy
+        forces[2, w] = sum_fz
+        moment = se * sum_fz
+        if transfer:
+            moment = moment + sum_ry
+        forces[3, w] = moment
+        yaw_moment = -se * sum_tx
+        if spin_moment:
+            yaw_moment = yaw_moment + spin_yaw0 + spin_yaw1
+        forces[4, w] = yaw_moment
+
+
+@kernel
+def bogie_rates(t, x, u, mi, mr, index, arrays, contact, wheels, rails, k_wheel, forces,
+                spin_torque, diag, point):
+    """Time derivative [velocities, accelerations] of the bogie's state ``x`` at time ``t``
+    [s] with inputs ``u``: every term of ``model.BogieModel`` in one call.
+
+    ``index`` = (iwheels (11, n_wheels): x positions of the contact kinematics; rail
+    (5, n_wheels), curvature, cant, drive-per-wheel: u positions; ws_lat, ws_roll, ws_yaw:
+    x positions), ``arrays`` = (equilibrium, mass, linear (n_q, 2 n_q), motor (n_q, n_w),
+    inertial, x_axles), ``contact`` = the arguments of :func:`contact_wheels` after ``mu``.
+    ``wheels`` (11, n_wheels), ``rails`` (5, n_wheels), ``k_wheel`` (the curvature [1/m] at
+    each wheel, 0 on straight track), ``forces``, ``spin_torque``, ``diag`` are filled in
+    place (the arguments and results of :func:`contact_wheels`), ``point`` with
+    (speed [m/s], position [m], friction [1])."""
+    iwheels, irail, icurv, icant, idrive, ws_lat, ws_roll, ws_yaw = index
+    equilibrium, mass, linear, motor, inertial, x_axles = arrays
+    ci, cr, side, flange, tread, polach, tables = contact
+    nw, nq, carbody = mi[0], mi[1], mi[2]
+    frame_start, drive_start = mi[5], mi[6]
+    nwh = 2 * nw
+    speed, accel, position = motion(t, u, mi, mr)
+    mu = friction(speed, mi[3], mr[6], mr[7])
+    point[0], point[1], point[2] = speed, position, mu
+    for r in range(iwheels.shape[0]):
+        for w in range(nwh):
+            wheels[r, w] = x[iwheels[r, w]]
+    for r in range(irail.shape[0]):
+        for w in range(nwh):
+            rails[r, w] = u[irail[r, w]]
+    curved = False
+    for i in range(nw):
+        if u[icurv[i]] != 0.0 or u[icant[i]] != 0.0:
+            curved = True
+    for w in range(nwh):
+        k_wheel[w] = u[icurv[w // 2]] if curved else 0.0
+    contact_wheels(wheels, rails, speed, k_wheel, mu, ci, cr, side, flange, tread, polach,
+                   tables, forces, spin_torque, diag)
+    # generalised forces: frame loads; per wheelset the sum over its two wheels of x, y, z,
+    # roll, yaw minus the static load; the wheels' spin torques and drives
+    gen = np.empty(nq)
+    for d in range(6):
+        gen[d] = u[frame_start + d]
+    for i in range(nw):
+        for d in range(5):
+            total = forces[d, 2 * i] + forces[d, 2 * i + 1]
+            gen[6 + 5 * i + d] = total - mr[5] if d == 2 else total
+    spin0 = 6 + 5 * nw
+    for w in range(nwh):
+        gen[spin0 + w] = spin_torque[w] + u[idrive[w]] / 2.0
+    driven = False
+    for i in range(nw):
+        if u[drive_start + i] != 0.0:
+            driven = True
+    if driven:
+        for r in range(nq):
+            total = 0.0
+            for i in range(nw):
+                total += motor[r, i] * u[drive_start + i]
+            gen[r] += total
+    gyro = mr[2] * speed
+    if carbody and accel != 0.0:
+        for r in range(nq):
+            gen[r] += inertial[r] * accel
+    q = np.empty(2 * nq)
+    for r in range(2 * nq):
+        q[r] = x[r] - equilibrium[r]
+    if curved:
+        a_sum = 0.0
+        for i in range(nw):
+            kappa, cant = u[icurv[i]], u[icant[i]]
+            q[ws_lat[i]] += 0.5 * kappa * x_axles[i] ** 2    # local track vs frame's
+            q[ws_yaw[i]] += kappa * x_axles[i]
+            a_nc = speed ** 2 * kappa * np.cos(cant) + GRAVITY * np.sin(cant)
+            a_sum += a_nc
+            gen[ws_lat[i]] -= mr[4] * a_nc
+            gen[ws_roll[i]] += gyro * speed * kappa
+        gen[1] -= mr[3] * (a_sum / nw)
+    rates = np.empty(2 * nq)
+    for r in range(nq):
+        total = 0.0
+        for c in range(2 * nq):
+            total += linear[r, c] * q[c]
+        rates[r] = x[nq + r]
+        rates[nq + r] = total + gen[r] / mass[r]
+    if carbody:
+        # gyroscopic coupling at the car body's speed (eqs 9, 11 of Mazilu 2009)
+        for i in range(nw):
+            roll, yaw = ws_roll[i], ws_yaw[i]
+            rates[nq + roll] += gyro * x[nq + yaw] / mass[roll]
+            rates[nq + yaw] -= gyro * x[nq + roll] / mass[yaw]
+    return rates

@@ -1,0 +1,134 @@
+"""The bogie's compiled kernels (``fmus/bogie/kernels.py``, issue 13): the same numbers as the
+same functions interpreted (RAILCOSIM_NUMBA=0, in a subprocess) and as the implementation
+before the kernels (``tests/data/bogie_reference.npz``, ``tests/bogie_kernel_cases.py``
+says how it was made), on every case of ``bogie_kernel_cases.CASES`` (each profile x
+creep law, tread and flange contact, curves, the car body's speed, motors, spin moment, the
+3-D terms off, the friction law).
+
+Agreement is measured two ways on the derivative and the output vector of each case:
+per vector, max|a - b| / max|b|; and per element, |a - b| / max(|b|, floor) with the
+absolute floor 1e-9 times the vector's largest element: an element that much smaller than
+the largest is a sum of terms of that size cancelled to it (a small acceleration of a body
+under large balanced forces), whose round-off is relative to the terms, not to the sum.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import bogie_kernel_cases as cases
+from railcosim.fmus.common import kernels
+from railcosim.fmus.common.contact import (HERTZ_TABLE, KALKER_TABLE, contact_data,
+                                           point_contact_data)
+from railcosim.fmus.common.creep import (LAW_CODES, PolachParameters, creep_force, creep_law)
+
+REFERENCE = Path(__file__).parent / "data" / "bogie_reference.npz"
+FLOOR = 1e-9
+
+
+def _disagreement(a, b):
+    """(per vector, per element) relative disagreement of a with b (module docstring)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    scale = max(np.max(np.abs(b)), 1e-300)
+    diff = np.abs(a - b)
+    return diff.max() / scale, np.max(diff / np.maximum(np.abs(b), FLOOR * scale))
+
+
+def _evaluate_at(points) -> dict[str, np.ndarray]:
+    """Derivatives and outputs of every case at the stored points (fresh models each)."""
+    out = {}
+    for name in cases.CASES:
+        t, x, u = (points[f"{name}/{k}"] for k in ("t", "x", "u"))
+        out[f"{name}/derivatives"] = cases.build(name).derivatives(float(t), x, u)
+        out[f"{name}/outputs"] = cases.build(name).outputs(float(t), x, u)
+    return out
+
+
+@pytest.fixture(scope="module")
+def reference():
+    return dict(np.load(REFERENCE))
+
+
+@pytest.fixture(scope="module")
+def here(reference):
+    return _evaluate_at(reference)
+
+
+def test_the_cases_have_their_reference():
+    stored = {k.rsplit("/", 1)[0] for k in np.load(REFERENCE).files}
+    assert stored == set(cases.CASES)
+
+
+def test_kernels_agree_with_the_implementation_before_them(reference, here):
+    worst = {}
+    for name in cases.CASES:
+        for kind in ("derivatives", "outputs"):
+            key = f"{name}/{kind}"
+            worst[key] = _disagreement(here[key], reference[key])
+    bad = {k: v for k, v in worst.items() if max(v) > 1e-10}
+    assert not bad, bad
+
+
+@pytest.mark.skipif(not kernels.COMPILED, reason="numba absent or disabled: nothing compiled")
+def test_compiled_and_interpreted_agree(tmp_path, reference, here):
+    """The interpreted mode in a subprocess with RAILCOSIM_NUMBA=0 at the same points."""
+    out = tmp_path / "interpreted.npz"
+    script = (f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r})\n"
+              "import numpy as np, test_bogie_kernels as t\n"
+              "from railcosim.fmus.common import kernels\n"
+              "assert not kernels.COMPILED\n"
+              f"np.savez({str(out)!r}, **t._evaluate_at(np.load({str(REFERENCE)!r})))\n")
+    env = {**os.environ, "RAILCOSIM_NUMBA": "0"}
+    subprocess.run([sys.executable, "-c", script], check=True, env=env, cwd=tmp_path)
+    interpreted = np.load(out)
+    worst = {k: _disagreement(here[k], interpreted[k]) for k in here}
+    bad = {k: v for k, v in worst.items() if max(v) > 1e-12}
+    assert not bad, json.dumps({k: list(v) for k, v in bad.items()})
+    # the kernels did run compiled here (a dispatcher, not the plain function)
+    from railcosim.fmus.bogie import kernels as bogie_kernels
+    assert hasattr(bogie_kernels.bogie_rates, "signatures")
+
+
+def test_the_point_creep_law_is_the_vectorised_one():
+    """``creep_force`` (the kernels' scalar law) against ``creep_law`` (the vectorised
+    functions of the same equations) for every law, over creepages from linear to
+    saturated, zero and negative loads, and the two Polach mu0 choices."""
+    rng = np.random.default_rng(7)
+    n = 400
+    f11, f22 = rng.uniform(1e6, 1e7, (2, n))
+    f23 = rng.uniform(-1e4, 1e4, n)
+    xi_x, xi_y = rng.normal(0.0, 1e-2, (2, n)) * rng.choice([1e-6, 1e-3, 1.0], (2, n))
+    phi = rng.normal(0.0, 0.5, n)
+    normal = rng.uniform(-1e4, 1e5, n)
+    normal[:5] = 0.0
+    xi_x[5:10] = xi_y[5:10] = 0.0
+    mu, speed = 0.33, 27.0
+    for law, code in LAW_CODES.items():
+        for polach in (PolachParameters(1.0, 0.4, 0.55, 0.4, 0.6),
+                       PolachParameters(0.9, 0.3, 0.0, 0.35, 0.5)):
+            for kappa in (0.0, 0.21):
+                fx, fy = creep_law(law, kappa, polach)(f11, f22, f23, xi_x, xi_y, phi,
+                                                        normal, mu, speed)
+                point = np.array([creep_force(code, *args, mu, speed, kappa,
+                                              np.array(polach, dtype=float))
+                                  for args in zip(f11, f22, f23, xi_x, xi_y, phi, normal)])
+                np.testing.assert_allclose(point[:, 0], fx, rtol=1e-13, atol=1e-300)
+                np.testing.assert_allclose(point[:, 1], fy, rtol=1e-13, atol=1e-300)
+
+
+def test_the_point_contact_data_are_the_vectorised_ones():
+    """``point_contact_data`` against ``contact_data`` (table path) over curvature sums
+    from round to slender ellipses both ways, the Kalker asymptotes included."""
+    A = np.geomspace(0.01, 500.0, 60)
+    B = np.geomspace(500.0, 0.01, 60)
+    vector = np.array(contact_data(A, B))
+    point = np.array([point_contact_data(a, b, HERTZ_TABLE, KALKER_TABLE)
+                      for a, b in zip(A, B)]).T
+    np.testing.assert_allclose(point, vector, rtol=1e-13, atol=0.0)
