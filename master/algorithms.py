@@ -125,7 +125,8 @@ def algorithm_class(name: str) -> type[CouplingAlgorithm]:
 #: parameters every railcosim FMU has that belong to its integrator and to the coupling,
 #: not to its model (``railcosim.fmus.common.fmu_base.SOLVER_PARAMETERS``)
 SOLVER_PARAMETER_NAMES = frozenset(("solver.method", "solver.step", "coupling.input_order",
-                                     "coupling.step_end_inputs"))
+                                     "coupling.step_end_inputs", "solver.jacobian",
+                                     "solver.jacobian_interval"))
 
 
 def coupling_parameters(system: System, name: str, s: SimulationSettings,

@@ -61,7 +61,8 @@ from pythonfmu.enums import Fmi2Causality, Fmi2Initial, Fmi2Status, Fmi2Variabil
 from pythonfmu.variables import Boolean, Integer, Real, String
 
 from .input_history import InputHistory
-from .integrators import METHODS
+from .integrators import (METHODS, RHS_PER_STEP, ROSENBROCK_METHODS, DenseW, SecondOrderW,
+                          fd_columns, rosenbrock_w_step)
 from .model import Model, Parameter, ParameterError, Variable
 from .units import UNITS, check_unit
 
@@ -72,11 +73,26 @@ class InputError(ValueError):
 
 #: Parameters every FMU has in addition to its model's.
 SOLVER_PARAMETERS = (
-    Parameter("solver.method", "rk4", "1", "Fixed-step integrator inside the FMU",
-              choices=tuple(METHODS)),
+    Parameter("solver.method", "rk4", "1",
+              "Fixed-step integrator inside the FMU: explicit rk4, heun, euler, or the "
+              "linearly implicit Rosenbrock-W ros2 (Verwer et al. 1999, order 2) and "
+              "ros34pw2 (Rang & Angermann 2005, order 3), which damp the stiff creep modes "
+              "at a step of the communication step (integrators module docstring)",
+              choices=(*METHODS, *ROSENBROCK_METHODS)),
     Parameter("solver.step", 1e-4, "s",
               "Largest internal integration step; each communication step is split into "
               "equal steps no longer than this", low=1e-8, high=1.0),
+    Parameter("solver.jacobian", "damping", "1",
+              "Jacobian of a Rosenbrock-W method, by forward differences at the start of a "
+              "communication step: 'damping' d(acceleration)/d(rate) only (one column per "
+              "rate state), 'mechanical' also d(acceleration)/d(position) (one column per "
+              "state), 'full' every row and column (a dense solve)",
+              choices=("damping", "mechanical", "full")),
+    Parameter("solver.jacobian_interval", 0.0, "s",
+              "Simulated time between refreshes of a Rosenbrock-W method's Jacobian, taken "
+              "at the accepted state and the inputs of the last good communication point "
+              "(the same for every trial of a step); 0 refreshes it at every communication "
+              "point", low=0.0, high=1e3),
     Parameter("coupling.input_order", 0, "1",
               "Degree of the polynomial through the inputs of the last communication "
               "points used over a step: 0 hold, 1 linear, 2 quadratic", low=0, high=2),
@@ -93,7 +109,6 @@ DIAGNOSTICS = (
              "since instantiation (for benchmarks)"),
 )
 
-_RHS_PER_STEP = {"rk4": 4, "heun": 2, "euler": 1}
 _SOLVER_NAMES = frozenset(p.name for p in SOLVER_PARAMETERS)
 _FMI_TYPES = {"real": Real, "integer": Integer, "boolean": Boolean, "string": String}
 
@@ -227,7 +242,14 @@ class ModelSlave(Fmi2Slave):
             raise
         self._pvals.update(values)
         self._model = model
-        self._step_rule = METHODS[values["solver.method"]]
+        self._step_rule = METHODS.get(values["solver.method"])
+        self._rosenbrock = ROSENBROCK_METHODS.get(values["solver.method"])
+        self._jac_kind = values["solver.jacobian"]
+        self._jac_interval = values["solver.jacobian_interval"]
+        self._rate_pairs = model.rate_pairs()
+        self._jac = None            # (stamp t [s], damping, stiffness, full) or None
+        self._jac_memo = None       # (key, Jacobian): the last one computed, for every trial
+        self._w_memo = None         # (Jacobian, dt, solve) of the last step length
         self._max_step = values["solver.step"]
         self._x = x0
         self._history = InputHistory(len(self._u), step_end, values["coupling.input_order"])
@@ -327,10 +349,15 @@ class ModelSlave(Fmi2Slave):
         if model.n_states:
             def rhs(tau, xx):
                 return model.derivatives(tau, xx, hist.evaluate(tau, u_now))
-            step = self._step_rule
-            for j in range(n):
-                x = step(rhs, t + j * dt, x, dt)
-            self._rhs_calls += n * _RHS_PER_STEP[self._pvals["solver.method"]]
+            if self._rosenbrock is None:
+                step = self._step_rule
+                for j in range(n):
+                    x = step(rhs, t + j * dt, x, dt)
+            else:
+                method, solve = self._rosenbrock, self._w_solve(t, dt)
+                for j in range(n):
+                    x = rosenbrock_w_step(method, rhs, t + j * dt, x, dt, solve)
+            self._rhs_calls += n * RHS_PER_STEP[self._pvals["solver.method"]]
             bad = ~np.isfinite(x)
             if bad.any():
                 name = model.state_specs[int(np.argmax(bad))].name
@@ -349,6 +376,59 @@ class ModelSlave(Fmi2Slave):
         self._u_good = u_now
         self._dirty = False
         return None
+
+    def _w_solve(self, t: float, dt: float):
+        """The linear solve ``(I/(dt gamma) - J)^-1`` of the Rosenbrock-W method for the
+        step from ``t`` [s] with internal steps ``dt`` [s].
+
+        The Jacobian J is refreshed when ``solver.jacobian_interval`` has passed since the
+        stamp of the one held (which the FMU state saves): by forward differences of the
+        derivatives at the accepted state and the inputs of the last good communication
+        point, quantities that every trial of the step shares, so that a step repeated from
+        a restored state with the same inputs is bit for bit the first.  The last one
+        computed is remembered by that point (time, state and inputs, bitwise), so the
+        trials after the first do not pay for it again."""
+        jac = self._jac
+        if jac is None or not t < jac[0] + self._jac_interval:
+            key = (t, self._x.tobytes(), self._u_good.tobytes(), self._jac_kind)
+            memo = self._jac_memo
+            if memo is not None and memo[0] == key:
+                jac = memo[1]
+            else:
+                jac = self._jacobian(t, self._x, self._u_good.copy())
+                self._jac_memo = (key, jac)
+            self._jac = jac
+        memo = self._w_memo
+        if memo is not None and memo[0] is jac and memo[1] == dt:
+            return memo[2]
+        gamma = self._rosenbrock.gamma
+        if jac[3] is not None:
+            solve = DenseW(jac[3], dt, gamma)
+        else:
+            coords, rates = self._rate_pairs
+            solve = SecondOrderW(len(self._x), coords, rates, jac[2], jac[1], dt, gamma)
+        self._w_memo = (jac, dt, solve)
+        return solve
+
+    def _jacobian(self, t: float, x: np.ndarray, u: np.ndarray) -> tuple:
+        """(t, damping C = da/dv, stiffness K = da/dq or None, full J or None) at (t [s],
+        x, u) by forward differences (``integrators.fd_columns``), per ``solver.jacobian``."""
+        model = self._model
+
+        def f(tau, xx):
+            return model.derivatives(tau, xx, u)
+        coords, rates = self._rate_pairs
+        kind = self._jac_kind
+        if kind == "full":
+            full, calls = fd_columns(f, t, x, np.arange(len(x)))
+            self._rhs_calls += calls
+            return (t, None, None, full)
+        columns = rates if kind == "damping" else np.concatenate([coords, rates])
+        block, calls = fd_columns(f, t, x, columns, rows=rates)
+        self._rhs_calls += calls
+        if kind == "damping":
+            return (t, block, None, None)
+        return (t, block[:, len(coords):], block[:, :len(coords)], None)
 
     def _changed_inputs(self, reference: np.ndarray | None = None,
                         since: str = "since the last good communication point",
@@ -426,6 +506,7 @@ class ModelSlave(Fmi2Slave):
             "history": None if self._history is None else self._history.get_state(),
             "discrete": None if self._model is None else self._model.discrete_state(),
             "begun": self._begun,
+            "jacobian": getattr(self, "_jac", None),
         }
 
     def _set_fmu_state(self, state: dict) -> None:
@@ -442,6 +523,7 @@ class ModelSlave(Fmi2Slave):
         if self._model is not None:
             self._model.set_discrete_state(state.get("discrete"))
         self._begun = bool(state.get("begun", False))
+        self._jac = state.get("jacobian")
 
     @staticmethod
     def _fmu_state_to_bytes(state: dict) -> bytes:

@@ -1,18 +1,59 @@
-"""Fixed-step explicit integrators used inside the FMUs.
+"""Fixed-step integrators used inside the FMUs: explicit Runge-Kutta and Rosenbrock-W.
 
-Each is a pure function advancing ``dx/dt = f(t, x)`` by one step ``h`` (the scipy
-``_step_impl`` pattern): the FMU base picks one by name and calls it ``n`` times per
-communication step.  Time points are computed as ``t0 + j*h`` by the caller, never
-accumulated.
+Explicit methods (``euler``, ``heun``, ``rk4``) are pure functions advancing
+``dx/dt = f(t, x)`` by one step ``h`` (the scipy ``_step_impl`` pattern): the FMU base picks
+one by name and calls it ``n`` times per communication step.  Time points are computed as
+``t0 + j*h`` by the caller, never accumulated.
+
+Rosenbrock-W methods (``ros2``, ``ros34pw2``) are linearly implicit: every stage solves one
+linear system with the matrix ``W = I/(h gamma) - J``, where ``J`` is *any* approximation of
+the Jacobian df/dx.  Why this family for the FMUs (issue 13, item 2):
+
+* the stiffness of the railway models is in a few creep-damped modes (wheel spin,
+  longitudinal and lateral creep: real eigenvalues of -6.6e3 to -3.4e4 rad/s in flange
+  contact and in the locomotive's start-up), far beyond the explicit stability limit of RK4
+  (|h lambda| <= 2.79, i.e. h <= 0.08-0.4 ms), while the motion itself is slow enough for a
+  step of the communication step (0.5-1 ms).  A linearly implicit method damps those modes
+  with one linear solve per stage and no Newton iteration, so the cost per step is fixed
+  and every trial of a doStep costs the same -- what a co-simulation master that repeats
+  steps needs;
+* a *W*-method keeps its order whatever ``J`` is (Hairer & Wanner, Solving ODEs II,
+  section IV.7, "W-methods"; Rang & Angermann 2005): the Jacobian can be a finite-difference
+  estimate of the damping block only, computed once and reused over many steps, and the
+  time derivative df/dt (the inputs' and the irregularity's variation) can be left out --
+  only stability depends on how well ``J`` matches the stiff modes;
+* both methods here are L-stable for exact ``J`` (stability function -> 0 as h lambda ->
+  -inf): the stiff modes are damped in one step, not left ringing as a merely A-stable
+  trapezoidal rule would.
+
+``ROS2`` is Verwer, Spee, Blom & Hundsdorfer 1999 (SIAM J Sci Comput 20, 1456), two stages,
+order 2 for any ``J``, gamma = 1 + 1/sqrt(2).  ``ROS34PW2`` is Rang & Angermann 2005 (BIT
+45, 761, Table 4.2), four stages, order 3 for any ``J``, stiffly accurate, gamma =
+0.4358665215.  Both are given in the form of Hairer & Wanner (IV.7.4): alpha_ij, gamma_ij,
+b_i, and used in the transformed form (IV.7.25) that needs no product with ``J``::
+
+    (I/(h gamma) - J) U_i = f(t + alpha_i h, x + sum_j a_ij U_j) + sum_j (c_ij / h) U_j
+    x_new = x + sum_i m_i U_i
+
+with A = alpha Gamma^-1, C = diag(1/gamma) - Gamma^-1, m = b Gamma^-1.
+
+The linear solve is a callback ``solve(r) = W^-1 r``; :class:`SecondOrderW` builds it for a
+model of positions q and their rates v (``dq/dt = v``, ``dv/dt = a(q, v)``) from the blocks
+K = da/dq and C = da/dv of ``J = [[0, I], [K, C]]`` with one LU of the n_v x n_v matrix
+``s I - C - K/s`` (s = 1/(h gamma)); :class:`DenseW` from any full ``J``.
+:func:`fd_columns` gives the finite-difference columns.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
 Rhs = Callable[[float, np.ndarray], np.ndarray]
+Solve = Callable[[np.ndarray], np.ndarray]
 
 
 def euler_step(f: Rhs, t: float, x: np.ndarray, h: float) -> np.ndarray:
@@ -36,8 +77,177 @@ def rk4_step(f: Rhs, t: float, x: np.ndarray, h: float) -> np.ndarray:
     return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
+#: the explicit methods by name
 METHODS: dict[str, Callable[[Rhs, float, np.ndarray, float], np.ndarray]] = {
     "rk4": rk4_step,
     "heun": heun_step,
     "euler": euler_step,
 }
+
+
+@dataclass(frozen=True)
+class RosenbrockW:
+    """A Rosenbrock-W method in the transformed form (module docstring).
+
+    ``a`` and ``c`` are strictly lower triangular (stages x stages), ``m`` the weights of the
+    stages, ``times`` the stage times as fractions of the step, ``gamma`` the diagonal,
+    ``order`` the order for any approximation of the Jacobian.
+    """
+
+    name: str
+    gamma: float
+    a: np.ndarray
+    c: np.ndarray
+    m: np.ndarray
+    times: np.ndarray
+    order: int
+
+    @property
+    def stages(self) -> int:
+        return len(self.m)
+
+    @classmethod
+    def from_hairer_wanner(cls, name: str, alpha, gamma_matrix, b, order: int) -> "RosenbrockW":
+        """The transformed coefficients (Hairer & Wanner IV.7.25) of the method given by its
+        alpha_ij (strictly lower), gamma_ij (lower, constant diagonal gamma) and b_i."""
+        alpha = np.asarray(alpha, dtype=float)
+        gam = np.asarray(gamma_matrix, dtype=float)
+        g = float(gam[0, 0])
+        if not np.allclose(np.diag(gam), g):
+            raise ValueError(f"{name}: the diagonal of gamma_ij must be constant")
+        inv = np.linalg.inv(gam)
+        return cls(name=name, gamma=g, a=np.tril(alpha @ inv, -1),
+                   c=np.tril(np.diag(1.0 / np.diag(gam)) - inv, -1),
+                   m=np.asarray(b, dtype=float) @ inv, times=alpha.sum(axis=1), order=order)
+
+
+_G2 = 1.0 + 1.0 / math.sqrt(2.0)
+#: Verwer et al. 1999: two stages, order 2, L-stable, a W-method
+ROS2 = RosenbrockW.from_hairer_wanner(
+    "ros2", alpha=[[0.0, 0.0], [1.0, 0.0]], gamma_matrix=[[_G2, 0.0], [-2.0 * _G2, _G2]],
+    b=[0.5, 0.5], order=2)
+
+_G4 = 0.43586652150845900
+#: Rang & Angermann 2005, Table 4.2: four stages, order 3 for any J, stiffly accurate, L-stable
+ROS34PW2 = RosenbrockW.from_hairer_wanner(
+    "ros34pw2",
+    alpha=[[0.0, 0.0, 0.0, 0.0],
+           [0.87173304301691801, 0.0, 0.0, 0.0],
+           [0.84457060015369423, -0.11299064236484185, 0.0, 0.0],
+           [0.0, 0.0, 1.0, 0.0]],
+    gamma_matrix=[[_G4, 0.0, 0.0, 0.0],
+                  [-0.87173304301691801, _G4, 0.0, 0.0],
+                  [-0.90338057013044082, 0.054180672388095326, _G4, 0.0],
+                  [0.24212380706095346, -1.2232505839045147, 0.54526025533510214, _G4]],
+    b=[0.24212380706095346, -1.2232505839045147, 1.54526025533510214, _G4], order=3)
+
+#: the Rosenbrock-W methods by name
+ROSENBROCK_METHODS: dict[str, RosenbrockW] = {m.name: m for m in (ROS2, ROS34PW2)}
+
+#: derivative evaluations per step of every method (a Rosenbrock-W method's Jacobian not
+#: counted)
+RHS_PER_STEP: dict[str, int] = {"rk4": 4, "heun": 2, "euler": 1,
+                                **{n: m.stages for n, m in ROSENBROCK_METHODS.items()}}
+
+
+def rosenbrock_w_step(method: RosenbrockW, f: Rhs, t: float, x: np.ndarray, h: float,
+                      solve: Solve) -> np.ndarray:
+    """One step ``h`` [s] of the Rosenbrock-W ``method`` from (t, x); ``solve(r)`` returns
+    ``(I/(h gamma) - J)^-1 r`` for the step's ``h`` (``DenseW`` or ``SecondOrderW``)."""
+    a, c, times = method.a, method.c, method.times
+    stages: list[np.ndarray] = []
+    for i in range(method.stages):
+        xi = x
+        rhs_extra = None
+        for j in range(i):
+            if a[i, j] != 0.0:
+                xi = xi + a[i, j] * stages[j]
+            if c[i, j] != 0.0:
+                term = (c[i, j] / h) * stages[j]
+                rhs_extra = term if rhs_extra is None else rhs_extra + term
+        r = f(t + times[i] * h, xi)
+        if rhs_extra is not None:
+            r = r + rhs_extra
+        stages.append(solve(r))
+    out = x
+    for mi, ui in zip(method.m, stages):
+        if mi != 0.0:
+            out = out + mi * ui
+    return out
+
+
+class DenseW:
+    """``solve(r) = (s I - J)^-1 r`` with s = 1/(h gamma), for a full ``J`` (n x n)."""
+
+    def __init__(self, jacobian: np.ndarray, h: float, gamma: float):
+        n = jacobian.shape[0]
+        self.inverse = np.linalg.inv(np.eye(n) / (h * gamma) - jacobian)
+
+    def __call__(self, r: np.ndarray) -> np.ndarray:
+        return self.inverse @ r
+
+
+class SecondOrderW:
+    """``solve(r) = (s I - J)^-1 r`` (s = 1/(h gamma)) for ``J`` with the structure of a
+    mechanical model: rows ``positions`` (dq/dt = v) have 1 in the columns ``rates`` (v,
+    the same order) and nothing else; rows ``rates`` (dv/dt = a) hold ``K`` = da/dq in the
+    columns ``positions`` and ``C`` = da/dv in the columns ``rates`` (``K`` None: zero);
+    every other row and column is zero (those states are treated explicitly).
+
+    With u_q = (r_q + u_v)/s from the position rows, the rate rows give
+    ``(s I - C - K/s) u_v = r_v + K r_q / s``: one n_v x n_v matrix per step length.
+    """
+
+    def __init__(self, n: int, positions: np.ndarray, rates: np.ndarray, stiffness,
+                 damping: np.ndarray, h: float, gamma: float):
+        s = 1.0 / (h * gamma)
+        self.s, self.n = s, n
+        self.q, self.v = positions, rates
+        self.k = stiffness
+        matrix = s * np.eye(len(rates)) - damping
+        if stiffness is not None:
+            matrix = matrix - stiffness / s
+        self.inverse = np.linalg.inv(matrix)
+        rest = np.ones(n, dtype=bool)
+        rest[positions] = False
+        rest[rates] = False
+        self.rest = np.flatnonzero(rest)
+
+    def __call__(self, r: np.ndarray) -> np.ndarray:
+        s = self.s
+        rq = r[self.q]
+        rhs = r[self.v]
+        if self.k is not None:
+            rhs = rhs + (self.k @ rq) / s
+        uv = self.inverse @ rhs
+        out = np.empty(self.n)
+        out[self.v] = uv
+        out[self.q] = (rq + uv) / s
+        if self.rest.size:
+            out[self.rest] = r[self.rest] / s
+        return out
+
+
+def fd_columns(f: Rhs, t: float, x: np.ndarray, columns: np.ndarray,
+               f0: np.ndarray | None = None, rows: np.ndarray | None = None
+               ) -> tuple[np.ndarray, int]:
+    """Forward-difference columns ``df[rows]/dx[columns]`` at (t, x) (rows None: all), and
+    the number of evaluations of ``f`` made.  The increment of state j is
+    sqrt(eps) max(|x_j|, 1) in the state's SI unit (m, rad, m/s, rad/s): 1.5e-8 for the
+    small positions and rates of a vehicle about its reference motion, far below any
+    nonlinearity and far above the round-off of the forces."""
+    calls = 0
+    if f0 is None:
+        f0 = np.asarray(f(t, x), dtype=float)
+        calls += 1
+    sel = slice(None) if rows is None else rows
+    out = np.empty((len(f0) if rows is None else len(rows), len(columns)))
+    root_eps = math.sqrt(np.finfo(float).eps)
+    for k, j in enumerate(columns):
+        xp = x.copy()
+        delta = root_eps * max(abs(x[j]), 1.0)
+        xp[j] = x[j] + delta
+        delta = xp[j] - x[j]            # the increment as represented
+        out[:, k] = (np.asarray(f(t, xp), dtype=float)[sel] - f0[sel]) / delta
+        calls += 1
+    return out, calls

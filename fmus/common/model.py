@@ -468,6 +468,23 @@ class Model:
         parts = [g.indices for g in self._groups if g.kind in kinds]
         return np.sort(np.concatenate(parts)) if parts else np.zeros(0, dtype=int)
 
+    def rate_pairs(self) -> tuple[np.ndarray, np.ndarray]:
+        """(coordinates, rates): the indices of every state that has a rate group
+        (positions, spin angles, the train's travel) and, in the same order, of its rate
+        (velocities, spin rates, the speed), so that d x[coordinates]/dt = x[rates].  A
+        linearly implicit integrator (``integrators.SecondOrderW``) treats the
+        accelerations' dependence on these implicitly: the creep-damped stiff modes of
+        wheel spin and creep live in d(acceleration)/d(rate).  Empty for a model without
+        rate groups."""
+        coords, rates = [], []
+        for g in self._groups:
+            if g.rate_of:
+                coords.append(self.state_group(g.rate_of).indices)
+                rates.append(g.indices)
+        if not rates:
+            return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+        return np.concatenate(coords), np.concatenate(rates)
+
     def rates_of(self, indices: np.ndarray) -> np.ndarray:
         """Indices of the rates of the states ``indices`` (each in a group that has a rate
         group: a position, a spin angle or the train's travel)."""

@@ -1,0 +1,161 @@
+"""RK4 against the Rosenbrock-W integrators inside the FMUs: accuracy and CPU cost.
+
+    python benchmarks/integrators.py [--case defect|startup|both] [--repeat 3]
+                                     [--defect-stop 0.3] [--startup-stop 3]
+
+Two cases, each run with RK4 at today's internal step and with the linearly implicit
+Rosenbrock-W methods (``fmus/common/integrators.py``) at one internal step per communication
+step, the runs of one repeat alternating (CPU time, ``time.process_time`` of the whole run
+in this process, median of ``--repeat``; the machine is shared, so only the ratios measured
+side by side mean much):
+
+1. ``defect``: ``scenarios/y32_defect_4.6mm.toml`` (the Y32 bogie on the elastic track in
+   flange contact, implicit interface solve at H = 0.5 ms) to ``--defect-stop`` s: RK4 at
+   0.25 ms (the scenario's ``solver_step``) against ros2 / ros34pw2 at 0.5 ms.  Printed:
+   the peak guiding force of the leading wheelset (the larger of left and right, max over
+   time, as ``validation/coupling_study.py``) and its error against the monolithic
+   reference (``railcosim run --monolithic``: DOP853 at rtol 1e-8, the same models in one
+   ODE), the largest difference of the time history of the guiding force and of the
+   leading wheelset's lateral displacement from RK4's, relative to their peaks, and the
+   trials (doSteps per component) per communication step;
+2. ``startup``: ``scenarios/startup_060EA.toml`` (the 060-EA Co-Co locomotive at 0-2 m/s,
+   Jacobi at H = 1 ms) to ``--startup-stop`` s: RK4 at 0.1 ms (the scenario's) against the
+   Rosenbrock-W methods at 1 ms; the largest differences from RK4 of the axle's tractive
+   force, the speed and the total tractive force, relative to their peaks.
+
+The settings measured are the ones in ``CASES`` below; the scenarios' own defaults are not
+changed here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from railcosim.analysis.monolithic import simulate_monolithic  # noqa: E402
+from railcosim.master import load_scenario, simulate  # noqa: E402
+
+GUIDING = ("bogie.axle1.left.guiding_force", "bogie.axle1.right.guiding_force")
+LATERAL = "bogie.axle1.wheelset.lateral"
+STARTUP_SIGNALS = ("bogie1.axle1.tractive_force", "loco.vehicle.speed",
+                   "loco.traction.total_force")
+
+#: case -> (scenario, [(label, solver parameters of every component with states)])
+CASES = {
+    "defect": ("scenarios/y32_defect_4.6mm.toml", [
+        ("rk4 0.25 ms", {"solver.method": "rk4", "solver.step": 2.5e-4}),
+        ("ros2 0.5 ms", {"solver.method": "ros2", "solver.step": 5e-4}),
+        ("ros34pw2 0.5 ms", {"solver.method": "ros34pw2", "solver.step": 5e-4}),
+    ]),
+    "startup": ("scenarios/startup_060EA.toml", [
+        ("rk4 0.1 ms", {"solver.method": "rk4", "solver.step": 1e-4}),
+        ("ros2 1 ms", {"solver.method": "ros2", "solver.step": 1e-3}),
+        ("ros34pw2 1 ms", {"solver.method": "ros34pw2", "solver.step": 1e-3}),
+    ]),
+}
+
+
+def scenario_with(path: str, stop: float, solver: dict):
+    """The scenario at ``path`` run to ``stop`` [s] with ``solver`` set on every component
+    (a component without states ignores its integrator)."""
+    sc = load_scenario(ROOT / path)
+    sc.simulation.stop_time = stop
+    sc.simulation.solver_step = None
+    for comp in sc.components:
+        comp.parameters.update(solver)
+    return sc
+
+
+def run_case(path: str, stop: float, solver: dict) -> dict:
+    """One co-simulation: CPU time [s], results, trials per step."""
+    sc = scenario_with(path, stop, solver)
+    out = tempfile.mkdtemp(prefix="railcosim_integrators_")
+    t0 = time.process_time()
+    run = simulate(sc, out)
+    cpu = time.process_time() - t0
+    stats = run.algorithm_stats
+    return {"cpu": cpu, "completed": run.completed, "error": run.error, "results": run.results,
+            "trials": stats.get("trials", run.steps) / max(stats.get("steps", run.steps), 1)}
+
+
+def peak_guiding(res) -> float:
+    return float(np.max(np.maximum(res[GUIDING[0]], res[GUIDING[1]])))
+
+
+def history_difference(res, ref, name: str) -> float:
+    """Largest |res - ref| of signal ``name`` over the common time points, relative to the
+    largest |ref|."""
+    n = min(len(res.time), len(ref.time))
+    a, b = np.asarray(res[name])[:n], np.asarray(ref[name])[:n]
+    return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
+
+
+def monolithic_peak(path: str, stop: float) -> float:
+    sc = load_scenario(ROOT / path)
+    sc.simulation.stop_time = stop
+    run = simulate_monolithic(sc, tempfile.mkdtemp(prefix="railcosim_integrators_mono_"))
+    return peak_guiding(run.results)
+
+
+def measure(case: str, stop: float, repeat: int) -> None:
+    path, variants = CASES[case]
+    runs: dict[str, list[dict]] = {label: [] for label, _ in variants}
+    for _ in range(repeat):
+        for label, solver in variants:
+            runs[label].append(run_case(path, stop, solver))
+    base = runs[variants[0][0]][0]["results"]
+    print(f"\n{case}: {path} to {stop:g} s, CPU time median of {repeat}, alternately")
+    if case == "defect":
+        ref_peak = monolithic_peak(path, stop)
+        print(f"monolithic reference peak guiding force {ref_peak / 1e3:.4f} kN")
+        print(f"{'integrator':>16} {'CPU [s]':>8} {'CPU/sim s':>10} {'trials/step':>12} "
+              f"{'peak Y [kN]':>12} {'vs mono':>8} {'dY hist':>8} {'dy hist':>8}")
+    else:
+        print(f"{'integrator':>16} {'CPU [s]':>8} {'CPU/sim s':>10} "
+              + " ".join(f"{'d ' + s.split('.')[-1]:>14}" for s in STARTUP_SIGNALS))
+    cpu0 = None
+    for label, _ in variants:
+        rs = runs[label]
+        cpu = statistics.median(r["cpu"] for r in rs)
+        cpu0 = cpu0 or cpu
+        res = rs[0]["results"]
+        if not rs[0]["completed"]:
+            print(f"{label:>16} failed: {rs[0]['error']}")
+            continue
+        if case == "defect":
+            peak = peak_guiding(res)
+            dY = max(history_difference(res, base, g) for g in GUIDING)
+            print(f"{label:>16} {cpu:8.2f} {cpu / stop:10.2f} {rs[0]['trials']:12.2f} "
+                  f"{peak / 1e3:12.4f} {100 * (peak / ref_peak - 1):+7.2f}% {dY:8.1e} "
+                  f"{history_difference(res, base, LATERAL):8.1e}")
+        else:
+            print(f"{label:>16} {cpu:8.2f} {cpu / stop:10.2f} "
+                  + " ".join(f"{history_difference(res, base, s):14.1e}"
+                             for s in STARTUP_SIGNALS))
+        print(f"{'':>16} CPU ratio to {variants[0][0]}: {cpu / cpu0:.3f}")
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--case", choices=("defect", "startup", "both"), default="both")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--defect-stop", type=float, default=0.3, help="[s]")
+    ap.add_argument("--startup-stop", type=float, default=3.0, help="[s]")
+    args = ap.parse_args(argv)
+    if args.case in ("defect", "both"):
+        measure("defect", args.defect_stop, args.repeat)
+    if args.case in ("startup", "both"):
+        measure("startup", args.startup_stop, args.repeat)
+
+
+if __name__ == "__main__":
+    main()
