@@ -450,11 +450,13 @@ def warm_up(paths: list[Path], log=print) -> dict | None:
     from exactly its sources (a kernel first called outside those steps compiles, and is
     cached, at its first use).  Skipped for FMUs without kernels, with numba absent or
     ``RAILCOSIM_NUMBA=0``.  A failure only warns: the cache is no part of an FMU's result.
-    Returns the cache figures by bundled package (None if nothing was run)."""
+    Cache folders unused for 14 days are deleted first (``kernels.prune_cache``).  Returns
+    the cache figures by bundled package (None if nothing was run)."""
     from railcosim.fmus.common import kernels
 
     if not kernels.COMPILED:
         return None
+    kernels.prune_cache()
     todo = []
     for path in paths:
         info = bundle(path)

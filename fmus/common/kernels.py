@@ -134,6 +134,39 @@ def file_digest(path: str) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+@functools.lru_cache(maxsize=None)
+def _used(folder: str) -> None:
+    """Mark a stamp folder of the cache as used now (its mtime, once per process), so that
+    :func:`prune_cache` keeps it."""
+    try:
+        os.makedirs(folder, exist_ok=True)
+        os.utime(folder)
+    except OSError:
+        pass
+
+
+def prune_cache(max_age_days: float = 14.0) -> int:
+    """Delete the stamp folders of the cache not used for ``max_age_days`` days (sources
+    edited or rebuilt since; every change of a source tree makes a new folder).  Returns how
+    many were deleted; never raises."""
+    import shutil
+    import time
+
+    limit, removed = time.time() - max_age_days * 86400.0, 0
+    try:
+        folders = [p for p in cache_dir().iterdir() if p.is_dir()]
+    except OSError:
+        return 0
+    for folder in folders:
+        try:
+            if folder.stat().st_mtime < limit:
+                shutil.rmtree(folder)
+                removed += 1
+        except OSError:
+            pass
+    return removed
+
+
 def _source_key(py_file: str, module: str) -> tuple[str, Path, str | None]:
     """(stamp, cache folder, package prefix of ``module``) of a kernel defined in
     ``py_file`` as module ``module``."""
@@ -144,6 +177,7 @@ def _source_key(py_file: str, module: str) -> tuple[str, Path, str | None]:
         stamp = file_digest(str(path))
         return stamp, cache_dir() / f"{path.stem}-{stamp[:24]}", None
     stamp = tree_digest(str(TREE))
+    _used(str(cache_dir() / stamp[:24]))
     folder = cache_dir() / stamp[:24] / "-".join(rel.parent.parts or ("_",))
     inner = ".".join(rel.with_suffix("").parts)
     if rel.name == "__init__.py":
