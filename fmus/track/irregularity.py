@@ -84,7 +84,7 @@ class Irregularity:
 
     kind = IRR_NONE
     _par = np.zeros(0)
-    _lines = np.zeros((0, 9))
+    _lines = np.zeros((9, 0))
     _table = np.zeros((0, 5))
 
     @property
@@ -233,7 +233,7 @@ class RandomIrregularity(Irregularity):
         sin_coef = np.hstack([-amp * np.sin(phi), -amp * w * np.cos(phi)])
         self.kind = IRR_RANDOM
         self._par = np.array([self.start, self.length, self.taper], dtype=float)
-        self._lines = np.ascontiguousarray(np.hstack([w, cos_coef, sin_coef]))
+        self._lines = np.ascontiguousarray(np.hstack([w, cos_coef, sin_coef]).T)
 
     def psd(self, omega: np.ndarray, direction: str = "lateral") -> np.ndarray:
         """Target one-sided PSD ``A / (B + Omega)^3`` (Mazilu 2009, eq. 20) [m^2/(rad/m)].

@@ -9,8 +9,8 @@ API and pack their constants into arrays when they are built:
 
 * irregularity: ``kind`` (``IRR_NONE``, ``IRR_DEFECT``, ``IRR_RANDOM``, ``IRR_TABLE``),
   ``par`` (defect: lateral and vertical amplitude [m], wavelength [m], start [m], end [m];
-  random: start [m], length [m], taper [m]), ``lines`` (random: one row per spectral line,
-  ``LINE_COLUMNS``) and ``table`` (CSV: one row per table point, ``TABLE_COLUMNS``);
+  random: start [m], length [m], taper [m]), ``lines`` (random: one column per spectral
+  line, one row per ``LINE_ROWS``) and ``table`` (CSV: one row per table point, ``TABLE_COLUMNS``);
 * design: ``pieces``, one row per piece, ``PIECE_COLUMNS``;
 * elastic track: ``stiffness``, ``damping`` (5 x 5, the order of ``elastic.DOF``),
   ``inv_mass`` (5,), ``preload`` (5,) [N, N.m] and the half gauge ``e`` [m].
@@ -29,10 +29,10 @@ from ..common.kernels import kernel
 from ..common.wheel_rail import AXLE_OUTPUTS, MAX_AXLES, OUTPUTS_PER_AXLE, RAIL_OUTPUTS
 
 IRR_NONE, IRR_DEFECT, IRR_RANDOM, IRR_TABLE = 0, 1, 2, 3
-#: columns of ``lines``: wavenumber Omega [rad/m], then the coefficients of cos(theta) and
+#: rows of ``lines``: wavenumber Omega [rad/m], then the coefficients of cos(theta) and
 #: of sin(theta), theta = Omega (x - start), for lateral [m], vertical [m], lateral slope [1]
 #: and vertical slope [1]
-LINE_COLUMNS = ("omega", "cos_lateral", "cos_vertical", "cos_lateral_slope",
+LINE_ROWS = ("omega", "cos_lateral", "cos_vertical", "cos_lateral_slope",
                 "cos_vertical_slope", "sin_lateral", "sin_vertical", "sin_lateral_slope",
                 "sin_vertical_slope")
 #: columns of ``table``: position [m], lateral [m], vertical [m], and the slopes [1] of the
@@ -91,13 +91,11 @@ def irregularity_into(kind, par, lines, table, x, out):
             s = x[i] - start
             if s < 0.0 or s > length:
                 continue
+            theta = s * lines[0]
+            cos_theta, sin_theta = np.cos(theta), np.sin(theta)
             for q in range(4):
-                c_sum, s_sum = 0.0, 0.0
-                for m in range(lines.shape[0]):
-                    theta = s * lines[m, 0]
-                    c_sum += math.cos(theta) * lines[m, 1 + q]
-                    s_sum += math.sin(theta) * lines[m, 5 + q]
-                out[q, i] = c_sum + s_sum
+                out[q, i] = (np.sum(cos_theta * lines[1 + q])
+                             + np.sum(sin_theta * lines[5 + q]))
             if taper > 0.0:
                 # raised cosine w = (1 - cos(pi u / T)) / 2, u the distance to the nearer end
                 u = min(s, length - s)
