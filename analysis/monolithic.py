@@ -21,6 +21,7 @@ does not set takes that model's value, when the assembly is built and whenever
 from __future__ import annotations
 
 import importlib
+import operator
 from dataclasses import dataclass, field
 from typing import Callable, Union
 
@@ -78,6 +79,8 @@ class Assembly:
     explicit: dict = field(default_factory=dict)
     #: the scenario's connections (``ConnectionSpec``), for the parameter bindings
     connections: list = field(default_factory=list)
+    #: right-hand sides evaluated (:meth:`rhs`, those of :meth:`jacobian` included)
+    rhs_calls: int = field(default=0, init=False, repr=False, compare=False)
 
     @classmethod
     def from_scenario(cls, scenario: Scenario, overrides: dict | None = None) -> "Assembly":
@@ -218,9 +221,28 @@ class Assembly:
         it settles outputs another model needs (outputs whose inputs are all settled), and
         each model's last evaluation is at its settled inputs.  With an algebraic loop (no
         such order) the connections are applied in as many rounds as there are models."""
+        lean = self._lean() if self.__dict__.get("_memo") is None else None
+        if lean is not None:
+            return self._run_lean(lean, lean.full_program, t, x)
         return self._settle(t, x, full=True)
 
+    def settled_inputs(self, t: float, x: np.ndarray) -> list[np.ndarray]:
+        """Every model's settled inputs at (t, x), as :meth:`rhs` computes them (its
+        evaluations only: outputs no connection reads are not evaluated at them)."""
+        lean = self._lean() if self.__dict__.get("_memo") is None else None
+        if lean is not None:
+            return self._run_lean(lean, lean.rhs_program, t, x)[0]
+        return self._settle(t, x, full=False)[0]
+
     def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
+        """dx/dt at (t [s], x): every model's derivatives at its settled inputs."""
+        self.rhs_calls += 1
+        lean = self._lean() if self.__dict__.get("_memo") is None else None
+        if lean is not None:
+            us, _ = self._run_lean(lean, lean.rhs_program, t, x)
+            models = self.models
+            return np.concatenate([models[i].derivatives(t, x[sl], us[i])
+                                   for i, sl in lean.states])
         us, _ = self._settle(t, x, full=False)
         derivatives = self._derivatives
         return np.concatenate([derivatives(i, t, x[sl], u)
@@ -299,6 +321,38 @@ class Assembly:
         self._plan_cache = (key, plan, tuple(self.models))
         self._defaults = [m.default_inputs() for m in self.models]
         return plan
+
+    def _lean(self) -> "_LeanPlan | None":
+        """The evaluation order of :meth:`_plan` as two fixed programs (right-hand side and
+        every output settled), kept while the models, the order, the links and the driven
+        inputs stay those it was made from (checked by identity and equality, no key built
+        per call); None for an algebraic loop."""
+        lean = self.__dict__.get("_lean_cache")
+        models = self.models
+        if (lean is not None and lean.links is self.links and lean.n_links == len(self.links)
+                and lean.order == self.order and len(lean.models) == len(models)
+                and all(map(operator.is_, lean.models, models)) and lean.driven == self.driven):
+            return lean.plan
+        plan = self._plan()
+        lean = _LeanPlan(self, plan)
+        self._lean_cache = lean
+        return lean.plan
+
+    def _run_lean(self, lean: "_LeanPlan", program: tuple, t: float, x: np.ndarray):
+        """Run one of the programs of :meth:`_lean` at (t, x): the inputs of every model
+        (fresh arrays) and the outputs evaluated (None for a model not evaluated)."""
+        models = self.models
+        us = [d.copy() for d in lean.defaults]
+        ys: list = [None] * len(models)
+        for i, sl, links, driven, evaluate in program:
+            u = us[i]
+            for ia, s, ib in links:
+                u[ia] = ys[s][ib]
+            for k, value in driven:
+                u[k] = value(x[sl], u) if callable(value) else value
+            if evaluate:
+                ys[i] = models[i].outputs(t, x[sl], u)
+        return us, ys
 
     def _apply(self, i: int, x_i: np.ndarray, u: np.ndarray, ys: list, incoming) -> None:
         """Model i's inputs ``u`` from the outputs ``ys`` evaluated so far, driven inputs
@@ -406,12 +460,73 @@ class Assembly:
         return jac
 
 
+class _LeanPlan:
+    """:meth:`Assembly._plan` compiled into two programs of operations ``(model, its state
+    slice, links to apply before, driven inputs, evaluate its outputs?)``: ``rhs_program``
+    (the plan's steps, then the links into every model from evaluations made after its
+    last) and ``full_program`` (steps and finals).  A link is applied only when its source
+    has been evaluated since it was last applied to that target (the same numbers as
+    applying every link at every step: the outputs of an evaluation do not change).
+    ``plan`` is the plan, or None for an algebraic loop; the rest is what it was made
+    from."""
+
+    def __init__(self, asm: Assembly, plan):
+        self.models, self.order = tuple(asm.models), list(asm.order)
+        self.links, self.n_links = asm.links, len(asm.links)
+        self.driven = {i: list(e) for i, e in asm.driven.items()}
+        self.plan = None if plan is None else self
+        if plan is None:
+            return
+        incoming, steps, finals = plan
+        self.defaults = [m.default_inputs() for m in asm.models]
+        self.states = [(i, sl) for i, sl in enumerate(asm.slices) if sl.stop > sl.start]
+        self.rhs_program = self._program(asm, incoming, [i for i, _ in steps], asm.order)
+        self.full_program = self._program(asm, incoming, [i for i, _ in steps + finals], [])
+
+    def _program(self, asm: Assembly, incoming, evaluations: list[int], tail: list[int]):
+        evaluated: dict[int, int] = {}          # model -> position of its latest evaluation
+        applied: dict[tuple[int, int], int] = {}  # (target, link) -> source's position then
+        program = []
+
+        def links_into(i):
+            out = []
+            for no, (ia, s, ib) in enumerate(incoming[i]):
+                if s in evaluated and applied.get((i, no)) != evaluated[s]:
+                    applied[(i, no)] = evaluated[s]
+                    out.append((_selector(ia), s, _selector(ib)))
+            return tuple(out)
+
+        for pos, i in enumerate(evaluations):
+            program.append((i, asm.slices[i], links_into(i), tuple(self.driven.get(i, ())),
+                            True))
+            evaluated[i] = pos
+        for i in tail:
+            links, driven = links_into(i), tuple(self.driven.get(i, ()))
+            if links or driven:
+                program.append((i, asm.slices[i], links, driven, False))
+        return tuple(program)
+
+
+def _selector(index: np.ndarray):
+    """A slice for consecutive indices (cheaper to apply), else the index array."""
+    index = np.asarray(index, dtype=np.intp)
+    if len(index) and np.array_equal(index, np.arange(index[0], index[0] + len(index))):
+        return slice(int(index[0]), int(index[0]) + len(index))
+    return index
+
+
 #: scipy solvers the monolithic run accepts (solve_ivp names)
 METHODS = ("DOP853", "Radau", "BDF", "LSODA", "RK45")
+#: the implicit ones, which take a Jacobian
+IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
+#: Jacobians of the implicit methods: the assembly's central differences
+#: (:meth:`Assembly.jacobian`) or scipy's own forward differences
+JACOBIANS = ("assembly", "scipy")
 
 
 def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
-                        atol: float = 1e-10, method: str = "DOP853"):
+                        atol: float = 1e-10, method: str = "DOP853",
+                        jacobian: str = "assembly"):
     """Solve the assembled ODE with a scipy solver at tight tolerances (``rtol`` [1],
     ``atol`` in the states' SI units) and write the same results file as
     ``railcosim.master.run.simulate`` (same columns, same communication points, same decimation).
@@ -422,12 +537,18 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
     Jacobian) for the same peak displacement to 7 digits
     (``python benchmarks/monolithic_solvers.py --stop 0.5``): the fastest contact modes
     (~4 kHz) are resolved at the steps the accuracy asks for anyway, so a stiff method buys
-    nothing there.  ``method = "Radau"`` or ``"BDF"`` is there for stiffer models.
+    nothing there.  ``method = "Radau"`` or ``"BDF"`` is there for stiffer models.  The
+    implicit methods (``IMPLICIT_METHODS``) take ``jacobian``: ``"assembly"``, the central
+    differences of :meth:`Assembly.jacobian` (the evaluations of the models a column leaves
+    alone reused), or ``"scipy"``, scipy's forward differences.
 
-    Returns a ``RunResult``.  Stop conditions are checked on the recorded points: the results
-    end at the first point where one holds.  The models' discrete states (``Model.end_step``,
-    e.g. the bogie's sliding mean of Y/Q over track) advance at every communication point,
-    recorded or not, as in the FMUs, so that both give the same means.
+    Returns a ``RunResult``; its ``algorithm_stats`` hold the solver's right-hand sides
+    (``rhs_calls``), its Jacobians (``jacobians``), LU decompositions (``lu_decompositions``)
+    and every right-hand side evaluated, the Jacobians' included (``rhs_total``).  Stop
+    conditions are checked on the recorded points: the results end at the first point where
+    one holds.  The models' discrete states (``Model.end_step``, e.g. the bogie's sliding
+    mean of Y/Q over track) advance at every communication point, recorded or not, as in
+    the FMUs, so that both give the same means.
     """
     import time as _time
     from pathlib import Path
@@ -443,6 +564,9 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
     if method not in METHODS:
         raise ScenarioError(f"monolithic: method '{method}' is not one of "
                             f"{', '.join(METHODS)}")
+    if jacobian not in JACOBIANS:
+        raise ScenarioError(f"monolithic: jacobian '{jacobian}' is not one of "
+                            f"{', '.join(JACOBIANS)}")
     asm = Assembly.from_scenario(scenario)
     index = {n: i for i, n in enumerate(asm.names)}
     if scenario.output.signals is None:
@@ -451,6 +575,13 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
         signals = [tuple(ref.split(".", 1)) for ref in scenario.output.signals]
     units = [asm.models[index[c]].output_specs[asm.models[index[c]].output_index(v)].unit
              for c, v in signals]
+    # per model: the positions of its recorded signals in a row and their output indices
+    picks = []
+    for i, m in enumerate(asm.models):
+        pos = [k for k, (c, _) in enumerate(signals) if index[c] == i]
+        if pos:
+            picks.append((i, np.array(pos), np.array([m.output_index(signals[k][1])
+                                                      for k in pos])))
     n_steps = int(round((s.stop_time - s.start_time) / s.step))
     every = scenario.output.decimation
     recorded = set(range(0, n_steps + 1, every)) | {n_steps}
@@ -460,24 +591,32 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
     out_dir = Path(output_dir)
     wall0 = _time.perf_counter()
     x0 = asm.initial_state()
+    options = {}
+    if method in IMPLICIT_METHODS and jacobian == "assembly":
+        options["jac"] = lambda t, y: asm.jacobian(y, t)
     sol = solve_ivp(asm.rhs, (s.start_time, s.stop_time), x0, method=method, t_eval=t_eval,
-                    rtol=rtol, atol=atol)
-    stops = [(f"{c}.{v} {op} {val:g}", c, v, COMPARISONS[op], val)
-             for c, v, op, val in map(parse_condition, s.stop_when)]
+                    rtol=rtol, atol=atol, **options)
+    stops = [(f"{c}.{v} {op} {val:g}", index[c], asm.models[index[c]].output_index(v),
+              COMPARISONS[op], val) for c, v, op, val in map(parse_condition, s.stop_when)]
     recorder = CsvRecorder(out_dir / "results.csv", [f"{c}.{v}" for c, v in signals], units)
     stop_reason = None
+    row = np.empty(len(signals))
     try:
         for j, t in enumerate(sol.t):
             x = sol.y[:, j]
-            us, ys = asm.inputs_outputs(t, x)
+            if j in recorded:
+                us, ys = asm.inputs_outputs(t, x)
+            else:   # the discrete states need the settled inputs only
+                us = asm.settled_inputs(t, x)
             for m, sl, u in zip(asm.models, asm.slices, us):
                 m.end_step(t, x[sl], u)
             if j not in recorded:
                 continue
-            row = [ys[index[c]][asm.models[index[c]].output_index(v)] for c, v in signals]
-            recorder.record(t, np.array(row))
-            for text, c, v, op, val in stops:
-                if op(ys[index[c]][asm.models[index[c]].output_index(v)], val):
+            for i, pos, idx in picks:
+                row[pos] = ys[i][idx]
+            recorder.record(t, row)
+            for text, i, k, op, val in stops:
+                if op(ys[i][k], val):
                     stop_reason = f"stopped at t = {t:.6g} s: {text}"
             if stop_reason:
                 break
@@ -491,6 +630,8 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
         "unit": next(v.unit for v in asm.model(b.source).calculated_parameter_specs()
                      if v.name == b.calculated),
         "source": f"{b.source}.{b.calculated}"} for b in asm.bindings}
+    stats = {"rhs_calls": int(sol.nfev), "jacobians": int(sol.njev),
+             "lu_decompositions": int(sol.nlu), "rhs_total": asm.rhs_calls,
+             "method": method, "rtol": rtol, "atol": atol}
     return RunResult(out_dir / "results.csv", sol.success, error, int(round(done / s.step)),
-                     done, wall, s, {}, stop_reason, {"rhs_calls": int(sol.nfev)},
-                     bound_parameters=bound)
+                     done, wall, s, {}, stop_reason, stats, bound_parameters=bound)

@@ -149,3 +149,75 @@ def test_the_remembered_hertz_solve_is_the_solve():
         for _ in range(2):   # the second time from the cache
             one = np.array(contact_data(float(A[k]), float(B[k]), exact=True), dtype=float)
             assert np.array_equal(one, together[:, k])
+
+
+def _settled_rhs(asm: Assembly, t: float, x: np.ndarray) -> np.ndarray:
+    """The models' derivatives at the settled inputs of ``inputs_outputs``."""
+    us, _ = asm.inputs_outputs(t, x)
+    return np.concatenate([m.derivatives(t, x[sl], u)
+                           for m, sl, u in zip(asm.models, asm.slices, us)])
+
+
+def test_the_right_hand_side_follows_a_rebuilt_model_and_a_new_drive():
+    """The right-hand side's fixed evaluation program is made again when a model is rebuilt
+    (set_parameters) or a driven input changes (drive): each time the same numbers as a
+    fresh assembly's, and the derivatives at the settled inputs."""
+    from railcosim.master import load_scenario
+
+    asm = Assembly.from_scenario(oscillator())
+    x = np.array([0.3, -0.1, 0.2, 0.05])
+    before = asm.rhs(0.0, x)
+    asm.set_parameters("m2", {**M2, "coupling_stiffness": 5.0})
+    fresh = Assembly.from_scenario(oscillator(), {"m2": {"coupling_stiffness": 5.0}})
+    assert np.array_equal(asm.rhs(0.0, x), fresh.rhs(0.0, x))
+    assert not np.array_equal(asm.rhs(0.0, x), before)
+
+    sc = load_scenario("startup_060EA.toml")
+    asm = Assembly.from_scenario(sc)
+    body = next(n for n, m in zip(asm.names, asm.models) if m.analysis_inputs)
+    name = asm.model(body).analysis_inputs[0]
+    k = asm.model(body).input_index(name)
+    x = asm.initial_state()
+    free = asm.rhs(0.0, x)
+    for value in (2.0e4, lambda xb, u: 3.0e4 + 1e3 * xb[0]):
+        asm.drive(body, name, value)
+        d = asm.rhs(0.0, x)
+        assert np.array_equal(d, _settled_rhs(asm, 0.0, x))
+        assert not np.array_equal(d, free)
+        us, _ = asm.inputs_outputs(0.0, x)
+        i = asm.index(body)
+        expected = value if not callable(value) else value(x[asm.slices[i]], us[i])
+        assert us[i][k] == expected
+
+
+def test_the_inputs_returned_are_the_callers():
+    """inputs_outputs gives fresh arrays: changing them leaves the next right-hand side
+    as it was."""
+    asm = _default()
+    x = asm.initial_state()
+    d = asm.rhs(0.1, x)
+    us, ys = asm.inputs_outputs(0.1, x)
+    for u, y in zip(us, ys):
+        u[:] = 1e3
+        y[:] = 1e3
+    assert np.array_equal(asm.rhs(0.1, x), d)
+
+
+def test_an_implicit_method_with_the_assemblys_jacobian_matches_the_exact_solution(tmp_path):
+    run = simulate_monolithic(oscillator(), tmp_path, method="Radau", rtol=1e-9, atol=1e-11)
+    assert run.completed
+    assert run.algorithm_stats["jacobians"] >= 1
+    # the Jacobians' central differences are right-hand sides too (2 per state each)
+    assert run.algorithm_stats["rhs_total"] >= (run.algorithm_stats["rhs_calls"]
+                                                + 8 * run.algorithm_stats["jacobians"])
+    res = run.results
+    exact = exact_solution(M1, M2, res.time)
+    assert np.max(np.abs(res["m1.x"] - exact[:, 0])) < 1e-6
+
+
+def test_an_unknown_jacobian_is_refused(tmp_path):
+    import pytest
+    from railcosim.master.errors import ScenarioError
+
+    with pytest.raises(ScenarioError, match="jacobian 'exact' is not one of assembly, scipy"):
+        simulate_monolithic(oscillator(), tmp_path, method="BDF", jacobian="exact")
