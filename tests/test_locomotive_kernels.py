@@ -108,6 +108,11 @@ def test_hot_path_is_compiled(monkeypatch):
                             lambda *a, _k=kernel, _n=name: calls.append(_n) or _k(*a))
     m = model.Locomotive060EAModel(GEN.STARTUP)
     x, u = m.initial_state(), m.default_inputs()
-    m.derivatives(0.5, x, u)
+    x[m.state_index("train.speed")] = 5.0
+    dx = m.derivatives(0.5, x, u)
     m.outputs(0.5, x, u)
     assert calls == ["carbody_derivatives", "carbody_outputs"]
+    monkeypatch.undo()
+    kernel, arguments = m.derivatives_kernel       # for a compiled integrator
+    assert kernel is model.carbody_derivatives
+    np.testing.assert_array_equal(kernel(*arguments, x, u), dx)

@@ -26,6 +26,12 @@ body's), as the bogie model does for its wheelsets.  The longitudinal row of Q o
 is F_x of the train's equation of motion; the frames' rows are the forces sent to the
 bogies.  Dead-load (geometric) stiffness is not modelled: forces are deviations from the
 dead load, as in the bogie model.
+
+The equations are kernels (``fmus/common/kernels.py``, issue 13): ``carbody_derivatives``
+and ``carbody_outputs`` are compiled with numba from this source (or run as plain Python
+with numba absent or ``RAILCOSIM_NUMBA=0``) and read the parameters packed into arrays by
+``CarBodyModel._build``; one derivatives or outputs call of the model is one kernel call.
+Only mu_a(V) for the outputs is evaluated outside, by ``fmus/common/adhesion.py``.
 """
 
 from __future__ import annotations
@@ -377,6 +383,13 @@ class CarBodyModel(Model):
         speed = max(x[2 * N_BODY + 1], 0.0)
         r_loco, r_wagons = self.train.resistance(speed)
         return r_loco + r_wagons - self.suspension_forces(x, u)[0]
+
+    @property
+    def derivatives_kernel(self):
+        """(kernel, arguments) with dx/dt = kernel(*arguments, x, u): the compiled right-hand
+        side and the model's packed constants, for a compiled integrator that evaluates the
+        car body inside its own loop (the derivatives do not depend on time t)."""
+        return carbody_derivatives, (self._gen_x, self._gen_u, self._constants, self._index)
 
     def derivatives(self, t, x, u):
         return carbody_derivatives(self._gen_x, self._gen_u, self._constants, self._index,

@@ -1,0 +1,144 @@
+"""Cost of one derivatives and one outputs call of the car body models, compiled kernels
+beside interpreted ones.
+
+    python benchmarks/carbody_derivatives.py [--number N] [--repeat R] [--runs K]
+
+Builds each car body from the build registry (``master/build.py``) with the parameters of
+its scenario: the 060-EA of ``scenarios/startup_060EA.toml`` (traction controller in
+adhesion mode, the 1500 t train, its resistance, the secondary suspension and rods) and
+Messouci's coach of ``scenarios/messouci_fig4_inside.toml``, and times at
+three points:
+
+* ``loco-standstill``: the start-up at t = 0.5 s on the force ramp, at rest, static inputs;
+* ``loco-running``: 10 m/s, body and frames displaced, wheel loads spread, a canted curve;
+* ``coach-running``: the coach at 50 m/s, displaced, in the curve.
+
+Each mode (``compiled``; ``interpreted``: ``RAILCOSIM_NUMBA=0``, the same kernels run as
+plain Python, ``fmus/common/kernels.py``) runs ``--runs`` times in a fresh interpreter, the
+modes alternating; every run reports the median over ``--repeat`` repeats of the CPU time
+(``time.process_time``) per call of ``N`` calls, after one warm-up call (the compile or
+the cache load is not counted).  Printed: per point and call the median over the runs of
+each mode [us] and the ratio interpreted / compiled.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+MODES = ("compiled", "interpreted")
+#: point name -> (FMU name, scenario its parameters come from, component name)
+MODELS = {"loco": ("Locomotive060EA", "startup_060EA", "loco"),
+          "coach": ("CoachMessouci", "messouci_fig4_inside", "body")}
+
+
+def build_model(key: str):
+    """The car body of MODELS[key] from the build registry with its scenario's parameters
+    (those the scenario sets; the rest at their defaults)."""
+    from railcosim.master.build import PRODUCT_FMUS
+    from railcosim.master.scenario import Scenario
+
+    fmu, scenario, component = MODELS[key]
+    spec = PRODUCT_FMUS[fmu]
+    cls = getattr(importlib.import_module(f"railcosim.fmus.{spec.module}"), spec.model_class)
+    comp = Scenario.from_file(ROOT / "scenarios" / f"{scenario}.toml").component(component)
+    if comp.fmu != fmu:
+        raise SystemExit(f"error: component {component!r} of {scenario} is {comp.fmu}, "
+                         f"not {fmu}")
+    # the FMU's solver settings are no model parameters
+    return cls({k: v for k, v in comp.parameters.items() if not k.startswith("solver.")})
+
+
+def points() -> dict:
+    """name -> (model, t, x, u)."""
+    import numpy as np
+
+    out = {}
+    loco = build_model("loco")
+    x, u = loco.initial_state(), loco.default_inputs()
+    out["loco-standstill"] = (loco, 0.5, x, u)
+    for name, key, speed in (("loco-running", "loco", 10.0), ("coach-running", "coach", 50.0)):
+        m = loco if key == "loco" else build_model("coach")
+        rng = np.random.default_rng(3)
+        x, u = m.initial_state(), m.default_inputs()
+        x[:10] = rng.normal(scale=1e-3, size=10)
+        x[m.state_index("train.speed")] = speed
+        names = [v.name for v in m.input_specs]
+        for k, n in enumerate(names):
+            if ".frame." in n:
+                u[k] += rng.normal(scale=1e-3)
+            elif n.endswith(".vertical_load"):
+                u[k] *= 1.0 + 0.05 * rng.normal()
+            elif n.endswith(".curvature"):
+                u[k] = 1.0 / 800.0
+            elif n.endswith(".cant"):
+                u[k] = 0.08
+        out[name] = (m, 2.0, x, u)
+    return out
+
+
+def child(number: int, repeat: int) -> dict:
+    """Median CPU time [us] per call in this process, per point and call."""
+    from railcosim.fmus.common.kernels import COMPILED
+
+    result = {"compiled": COMPILED}
+    for name, (m, t, x, u) in points().items():
+        for call in ("derivatives", "outputs"):
+            fn = getattr(m, call)
+            fn(t, x, u)                       # compile or load the kernel, uncounted
+            times = []
+            for _ in range(repeat):
+                c0 = time.process_time()
+                for _ in range(number):
+                    fn(t, x, u)
+                times.append((time.process_time() - c0) / number * 1e6)
+            result[f"{name}/{call}"] = statistics.median(times)
+    return result
+
+
+def measure(mode: str, number: int, repeat: int) -> dict:
+    env = dict(os.environ, RAILCOSIM_NUMBA="0" if mode == "interpreted" else "1")
+    out = subprocess.run([sys.executable, __file__, "--child", "--number", str(number),
+                          "--repeat", str(repeat)], env=env, capture_output=True, text=True)
+    if out.returncode:
+        raise SystemExit(f"error: the {mode} run failed: {out.stderr.strip()[-2000:]}")
+    data = json.loads(out.stdout.strip().splitlines()[-1])
+    if data.pop("compiled") != (mode == "compiled"):
+        raise SystemExit(f"error: the {mode} run did not run in that mode (numba missing?)")
+    return data
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--number", type=int, default=20000, help="calls per repeat")
+    ap.add_argument("--repeat", type=int, default=5, help="repeats per run (median)")
+    ap.add_argument("--runs", type=int, default=3, help="fresh interpreters per mode")
+    ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.child:
+        print(json.dumps(child(args.number, args.repeat)))
+        return 0
+    runs: dict[str, list[dict]] = {m: [] for m in MODES}
+    for _ in range(args.runs):
+        for mode in MODES:                    # alternately: the same machine load
+            runs[mode].append(measure(mode, args.number, args.repeat))
+    print(f"car body CPU time per call [us], median of {args.runs} runs per mode "
+          f"(each the median of {args.repeat} x {args.number} calls)")
+    print(f"{'point/call':<30} {'compiled':>10} {'interpreted':>12} {'ratio':>7}")
+    for key in runs["compiled"][0]:
+        c = statistics.median(r[key] for r in runs["compiled"])
+        i = statistics.median(r[key] for r in runs["interpreted"])
+        print(f"{key:<30} {c:10.2f} {i:12.2f} {i / c:7.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
