@@ -75,7 +75,8 @@ from ..common.contact import (HERTZ_TABLE, KALKER_TABLE, ConicalFlangedProfile,
                               LinearisedFlangedProfile, TabulatedProfile)
 from ..common.criteria import nadal_limit
 from ..common.creep import KALKER_SATURATIONS, LAW_CODES, PolachParameters, canonical_law
-from .kernels import CI_FIELDS, CR_FIELDS, DIAG_ROWS, PROFILE_CODES, contact_wheels
+from .kernels import (CI_FIELDS, CR_FIELDS, DIAG_ROWS, N_RAIL_ROWS, N_WHEEL_ROWS,
+                      PROFILE_CODES, contact_wheels, pack)
 
 #: Rows of the ``wheels`` array of :meth:`WheelRailContact.evaluate`: the wheelset's
 #: coordinates and rates at each wheel, then the wheel's spin rate perturbation beta'.
@@ -83,6 +84,7 @@ WHEEL_ROWS = ("x", "y", "z", "roll", "yaw", "x_rate", "y_rate", "z_rate", "roll_
               "yaw_rate", "spin_rate")
 #: Rows of the ``rails`` array of :meth:`WheelRailContact.evaluate`: the rail under each wheel.
 RAIL_ROWS = ("lateral", "vertical", "lateral_velocity", "vertical_velocity", "roll")
+assert (len(WHEEL_ROWS), len(RAIL_ROWS)) == (N_WHEEL_ROWS, N_RAIL_ROWS)
 
 
 @dataclass
@@ -161,8 +163,8 @@ class WheelRailContact:
         self._diag = np.empty((len(DIAG_ROWS), n))
 
     def _kernel_arguments(self, profile_name: str) -> tuple:
-        """The constants of ``kernels.contact_wheels`` after ``mu``: (ci, cr, side, flange,
-        tread, polach, tables) (``kernels`` module docstring)."""
+        """The packed constants (ci, cr, tables) of ``kernels.contact_wheels`` (its
+        ``contact_layout``)."""
         prof = self.profile
         flange = prof.flange
         # the creep factor is folded into the Kalker coefficients (fields 5-8)
@@ -189,13 +191,15 @@ class WheelRailContact:
                 low, high = prof.shift_range
                 cr.update(angle_slope=prof.contact_angle_slope, shift_low=low,
                           shift_high=high, tan_tread_angle=math.tan(prof.contact_angle))
-        ci = np.array([LAW_CODES[canonical_law(self.law)], code, self.roll_rate_creepage,
-                       self.contact_plane_projection, self.lateral_force_load_transfer,
-                       self.spin_moment, has_drop], dtype=np.int64)
-        assert ci.size == len(CI_FIELDS)
-        return (ci, np.array([float(cr[k]) for k in CR_FIELDS]), self.side, flange_data,
-                tread_data, np.array(self.polach, dtype=float),
-                (*table, *HERTZ_TABLE, *KALKER_TABLE))
+        ci = [LAW_CODES[canonical_law(self.law)], code, self.roll_rate_creepage,
+              self.contact_plane_projection, self.lateral_force_load_transfer,
+              self.spin_moment, has_drop, self.side.size, table[0].size, table[1].shape[0],
+              HERTZ_TABLE[0].size, KALKER_TABLE[0].size]
+        assert len(ci) == len(CI_FIELDS)
+        return (pack(ci, dtype=np.int64),
+                pack([cr[k] for k in CR_FIELDS], self.side, flange_data, tread_data,
+                     np.array(self.polach, dtype=float)),
+                pack(*table, *HERTZ_TABLE, *KALKER_TABLE))
 
     @staticmethod
     def flange_arguments(p: dict) -> dict:

@@ -9,16 +9,20 @@ Python and numpy that numba compiles (``common.kernels.kernel``): plain floats, 
 integer arrays, tuples of arrays; the law and the profile are small integer codes.  With
 numba absent or ``RAILCOSIM_NUMBA=0`` the same functions run interpreted.
 
-The constants are packed once when the model is built
-(``WheelRailContact.kernel_arguments``, ``BogieModel._build``):
+The constants are packed once when the model is built into a few flat arrays (a numba call
+costs about 60 ns per array argument to dispatch, and far more per tuple: the arguments
+are kept few and flat), which :func:`contact_layout` and :func:`model_layout` slice into
+their views inside the kernels (``WheelRailContact.kernel_arguments``,
+``BogieModel._kernel_constants``):
 
-* ``ci`` (int64): :data:`CI_FIELDS`; ``cr`` (float64): :data:`CR_FIELDS`;
-* ``side`` (+1 left, -1 right per wheel), ``flange`` and ``tread`` (the nine fields of
+* ``ci`` (int64): :data:`CI_FIELDS`; ``cr`` (float64): :data:`CR_FIELDS`, then ``side``
+  (+1 left, -1 right per wheel), ``flange`` and ``tread`` (the nine fields of
   ``ContactData`` with ``contact.creep_factor`` folded into the Kalker coefficients; the
   tread's only used by the profiles of constant contact data), ``polach`` (kA, kS, mu0, A,
-  B);
-* ``tables``: (shifts, rows, slopes) of a tabulated profile (a one-node dummy for the
-  others), ``contact.HERTZ_TABLE`` and ``contact.KALKER_TABLE``.
+  B); ``tables``: (shifts, rows, slopes) of a tabulated profile (a one-node dummy for the
+  others), ``contact.HERTZ_TABLE`` and ``contact.KALKER_TABLE``;
+* ``mi``, ``mr``: the model's codes, input and state positions, matrices; ``work``: the
+  contact's arguments and results and the running point, left there for ``outputs``.
 
 Per wheel (ws1 L, ws1 R, ws2 L, ...) ``diag`` holds the rows :data:`DIAG_ROWS`.
 """
@@ -35,15 +39,22 @@ from ..common.creep import creep_force
 from ..common.kernels import kernel
 from ..common.units import GRAVITY
 
-#: Fields of the integer contact constants ``ci``.
+#: Fields of the integer contact constants ``ci``: the codes and switches, the number of
+#: wheels and the sizes of the tables (nodes of the tabulated profile and its number of
+#: value rows, nodes of the Hertz and of the Kalker table).
 CI_FIELDS = ("law", "profile", "roll_rate_creepage", "contact_plane_projection",
-             "lateral_force_load_transfer", "spin_moment", "has_drop")
+             "lateral_force_load_transfer", "spin_moment", "has_drop", "n_wheels",
+             "table_nodes", "table_rows", "hertz_nodes", "kalker_nodes")
 #: Profile codes of ``ci[1]``.
 PROFILE_CODES = {"conical": 0, "linearised": 1, "table": 2}
 #: Fields of the float contact constants ``cr`` [SI].
 CR_FIELDS = ("r0", "half_gauge", "v_min", "kappa", "sin_flange", "flange_clearance",
              "flange_radius", "flange_angle", "conicity", "tread_angle", "angle_slope",
              "shift_low", "shift_high", "tan_tread_angle", "drop_at_zero", "creep_factor")
+N_CR = len(CR_FIELDS)
+#: Rows of the wheel kinematics and of the rails of :func:`contact_wheels`
+#: (``contact_forces.WHEEL_ROWS``, ``RAIL_ROWS``).
+N_WHEEL_ROWS, N_RAIL_ROWS = 11, 5
 #: Rows of the per-wheel diagnostics: tread and flange normal forces [N], the tread's
 #: creepages xi_x, xi_y [1], spin [1/m] and rolling radius [m].
 DIAG_ROWS = ("tread_normal", "flange_normal", "xi_x", "xi_y", "xi_sp", "rolling_radius")
@@ -53,6 +64,7 @@ MI_FIELDS = ("n_wheelsets", "n_q", "carbody", "friction_law", "carbody_start",
 #: Fields of the float model constants ``mr`` [SI].
 MR_FIELDS = ("speed", "start_position", "gyro_per_speed", "frame_lateral_mass",
              "wheelset_mass", "axle_load", "friction", "adhesion_factor")
+N_MI, N_MR = len(MI_FIELDS), len(MR_FIELDS)
 #: Friction law codes of ``mi[3]`` (``contact.friction_law``).
 FRICTION_CODES = {"constant": 0, "curtius-kniffler": 1}
 
@@ -74,6 +86,106 @@ def motion(t, u, mi, mr):
         c = mi[4]
         return u[c], u[c + 1], u[c + 2] + mr[1]
     return mr[0], 0.0, mr[1] + mr[0] * t
+
+
+def pack(*arrays, dtype=float) -> np.ndarray:
+    """One flat array of ``arrays`` (raveled, in order): the layouts below slice it."""
+    return np.concatenate([np.ravel(np.asarray(a, dtype=dtype)) for a in arrays])
+
+
+@kernel
+def contact_layout(ci, cr, tables):
+    """Views of the packed contact constants: (side, flange, tread, polach) from ``cr``
+    after its :data:`CR_FIELDS`, and the ten table arrays from ``tables``: the tabulated
+    profile's (shifts, values (rows, n), slopes (rows, n - 1)), ``contact.HERTZ_TABLE``
+    and ``contact.KALKER_TABLE`` (``WheelRailContact.kernel_arguments`` packs them)."""
+    nwh, nt, rows, nh, nk = ci[7], ci[8], ci[9], ci[10], ci[11]
+    o = N_CR
+    side = cr[o:o + nwh]
+    o += nwh
+    flange = cr[o:o + 9]
+    tread = cr[o + 9:o + 18]
+    polach = cr[o + 18:o + 23]
+    o = 0
+    tab_x = tables[o:o + nt]
+    o += nt
+    tab_f = tables[o:o + rows * nt].reshape((rows, nt))
+    o += rows * nt
+    tab_s = tables[o:o + rows * (nt - 1)].reshape((rows, nt - 1))
+    o += rows * (nt - 1)
+    hx = tables[o:o + nh]
+    o += nh
+    hf = tables[o:o + 3 * nh].reshape((3, nh))
+    o += 3 * nh
+    hs = tables[o:o + 3 * (nh - 1)].reshape((3, nh - 1))
+    o += 3 * (nh - 1)
+    kx = tables[o:o + nk]
+    o += nk
+    kf = tables[o:o + 4 * nk].reshape((4, nk))
+    o += 4 * nk
+    ks = tables[o:o + 4 * (nk - 1)].reshape((4, nk - 1))
+    o += 4 * (nk - 1)
+    scales = tables[o:o + 6].reshape((3, 2))
+    return side, flange, tread, polach, (tab_x, tab_f, tab_s, hx, hf, hs, kx, kf, ks, scales)
+
+
+@kernel
+def model_layout(mi, mr, work):
+    """Views of the packed model constants and work array (``BogieModel._kernel_constants``
+    packs them): index = (iwheels (11, n_wheels): x positions of the contact kinematics;
+    rail (5, n_wheels), curvature, cant (n_w), drive per wheel: u positions; ws_lat,
+    ws_roll, ws_yaw: x positions) from ``mi`` after :data:`MI_FIELDS`; arrays =
+    (equilibrium, mass, linear (n_q, 2 n_q), motor (n_q, n_w), inertial, x_axles) from
+    ``mr`` after :data:`MR_FIELDS`; work = (wheels (11, n_wheels), rails (5, n_wheels),
+    curvature per wheel, forces (5, n_wheels), spin torques, diag (len(DIAG_ROWS),
+    n_wheels), (speed, position, friction))."""
+    nw, nq = mi[0], mi[1]
+    nwh = 2 * nw
+    o = N_MI
+    iwheels = mi[o:o + N_WHEEL_ROWS * nwh].reshape((N_WHEEL_ROWS, nwh))
+    o += N_WHEEL_ROWS * nwh
+    irail = mi[o:o + N_RAIL_ROWS * nwh].reshape((N_RAIL_ROWS, nwh))
+    o += N_RAIL_ROWS * nwh
+    icurv = mi[o:o + nw]
+    icant = mi[o + nw:o + 2 * nw]
+    idrive = mi[o + 2 * nw:o + 2 * nw + nwh]
+    o += 2 * nw + nwh
+    ws_lat = mi[o:o + nw]
+    ws_roll = mi[o + nw:o + 2 * nw]
+    ws_yaw = mi[o + 2 * nw:o + 3 * nw]
+    o = N_MR
+    equilibrium = mr[o:o + 2 * nq]
+    o += 2 * nq
+    mass = mr[o:o + nq]
+    o += nq
+    linear = mr[o:o + 2 * nq * nq].reshape((nq, 2 * nq))
+    o += 2 * nq * nq
+    motor = mr[o:o + nq * nw].reshape((nq, nw))
+    o += nq * nw
+    inertial = mr[o:o + nq]
+    x_axles = mr[o + nq:o + nq + nw]
+    o = 0
+    wheels = work[o:o + N_WHEEL_ROWS * nwh].reshape((N_WHEEL_ROWS, nwh))
+    o += N_WHEEL_ROWS * nwh
+    rails = work[o:o + N_RAIL_ROWS * nwh].reshape((N_RAIL_ROWS, nwh))
+    o += N_RAIL_ROWS * nwh
+    k_wheel = work[o:o + nwh]
+    o += nwh
+    forces = work[o:o + 5 * nwh].reshape((5, nwh))
+    o += 5 * nwh
+    spin_torque = work[o:o + nwh]
+    o += nwh
+    diag = work[o:o + len(DIAG_ROWS) * nwh].reshape((len(DIAG_ROWS), nwh))
+    o += len(DIAG_ROWS) * nwh
+    point = work[o:o + 3]
+    return ((iwheels, irail, icurv, icant, idrive, ws_lat, ws_roll, ws_yaw),
+            (equilibrium, mass, linear, motor, inertial, x_axles),
+            (wheels, rails, k_wheel, forces, spin_torque, diag, point))
+
+
+def work_size(n_wheels: int) -> int:
+    """Length of the work array of :func:`model_layout` for ``n_wheels`` wheels."""
+    return (N_WHEEL_ROWS + N_RAIL_ROWS + 1 + 5 + 1 + len(DIAG_ROWS)) * n_wheels + 3
 
 
 @kernel
@@ -120,8 +232,8 @@ def _tread(shift, ci, cr, tread, tables):
 
 
 @kernel
-def contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, side, flange, tread, polach,
-                   tables, forces, spin_torque, diag):
+def contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, tables, forces, spin_torque,
+                   diag):
     """Forces of every wheel on its wheelset, ``forces`` (5, n_wheels): x, y, z [N], roll,
     yaw [N.m], and its ``spin_torque`` [N.m] about the axle, filled in place; ``diag``
     (len(DIAG_ROWS), n_wheels) too.
@@ -129,8 +241,10 @@ def contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, side, flange, tr
     ``wheels`` (11, n_wheels) has the rows ``contact_forces.WHEEL_ROWS``, ``rails``
     (5, n_wheels) the rows ``RAIL_ROWS``; ``speed`` [m/s] the running speed V;
     ``curvature`` [1/m] the design curvature at each wheel; ``mu`` [1] the friction
-    coefficient.  Both contact points of a wheel, tread (0) and flange (1), as
-    ``contact_forces`` describes them."""
+    coefficient; ``ci``, ``cr``, ``tables`` the packed constants (:func:`contact_layout`).
+    Both contact points of a wheel, tread (0) and flange (1), as ``contact_forces``
+    describes them."""
+    side, flange, tread, polach, tabs = contact_layout(ci, cr, tables)
     law, roll_rate, projection = ci[0], ci[2], ci[3]
     transfer, spin_moment = ci[4], ci[5]
     r0, e, v_min, kappa = cr[0], cr[1], cr[2], cr[3]
@@ -147,7 +261,7 @@ def contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, side, flange, tr
         rail_y, rail_z, rail_vy, rail_vz, rail_roll = rails[0, w], rails[1, w], rails[2, w], \
             rails[3, w], rails[4, w]
         shift = s * (y - rail_y)
-        geo = _tread(shift, ci, cr, tread, tables)
+        geo = _tread(shift, ci, cr, tread, tabs)
         r_t, drop = geo[0], geo[2]
         vx_base = speed + vx - se * vyaw
         k = curvature[w]
@@ -237,22 +351,18 @@ def contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, side, flange, tr
 
 
 @kernel
-def bogie_rates(t, x, u, mi, mr, index, arrays, contact, wheels, rails, k_wheel, forces,
-                spin_torque, diag, point):
+def bogie_rates(t, x, u, mi, mr, ci, cr, tables, work):
     """Time derivative [velocities, accelerations] of the bogie's state ``x`` at time ``t``
     [s] with inputs ``u``: every term of ``model.BogieModel`` in one call.
 
-    ``index`` = (iwheels (11, n_wheels): x positions of the contact kinematics; rail
-    (5, n_wheels), curvature, cant, drive-per-wheel: u positions; ws_lat, ws_roll, ws_yaw:
-    x positions), ``arrays`` = (equilibrium, mass, linear (n_q, 2 n_q), motor (n_q, n_w),
-    inertial, x_axles), ``contact`` = the arguments of :func:`contact_wheels` after ``mu``.
-    ``wheels`` (11, n_wheels), ``rails`` (5, n_wheels), ``k_wheel`` (the curvature [1/m] at
-    each wheel, 0 on straight track), ``forces``, ``spin_torque``, ``diag`` are filled in
-    place (the arguments and results of :func:`contact_wheels`), ``point`` with
-    (speed [m/s], position [m], friction [1])."""
+    ``mi``, ``mr`` are the packed model constants, ``ci``, ``cr``, ``tables`` the contact's
+    and ``work`` the work array (:func:`model_layout`): the contact's arguments and results
+    (wheels, rails, curvature per wheel, forces, spin torques, diag of
+    :func:`contact_wheels`) and (speed [m/s], position [m], friction [1]) are left there."""
+    index, arrays, scratch = model_layout(mi, mr, work)
     iwheels, irail, icurv, icant, idrive, ws_lat, ws_roll, ws_yaw = index
     equilibrium, mass, linear, motor, inertial, x_axles = arrays
-    ci, cr, side, flange, tread, polach, tables = contact
+    wheels, rails, k_wheel, forces, spin_torque, diag, point = scratch
     nw, nq, carbody = mi[0], mi[1], mi[2]
     frame_start, drive_start = mi[5], mi[6]
     nwh = 2 * nw
@@ -271,8 +381,8 @@ def bogie_rates(t, x, u, mi, mr, index, arrays, contact, wheels, rails, k_wheel,
             curved = True
     for w in range(nwh):
         k_wheel[w] = u[icurv[w // 2]] if curved else 0.0
-    contact_wheels(wheels, rails, speed, k_wheel, mu, ci, cr, side, flange, tread, polach,
-                   tables, forces, spin_torque, diag)
+    contact_wheels(wheels, rails, speed, k_wheel, mu, ci, cr, tables, forces, spin_torque,
+                   diag)
     # generalised forces: frame loads; per wheelset the sum over its two wheels of x, y, z,
     # roll, yaw minus the static load; the wheels' spin torques and drives
     gen = np.empty(nq)

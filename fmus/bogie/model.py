@@ -63,8 +63,8 @@ from ..common.model import Model, Parameter, ParameterError, StateGroup, Variabl
 from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
 from .interface import RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
-from .kernels import (DIAG_ROWS, FRICTION_CODES, MI_FIELDS, MR_FIELDS, bogie_rates, friction,
-                      motion)
+from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, bogie_rates, friction,
+                      model_layout, motion, pack, work_size)
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
 from .suspension import FRAME_DOF, WHEELSET_DOF, primary_matrices
 
@@ -153,11 +153,8 @@ class BogieModel(Model):
             raise ParameterError(f"parameter 'contact.friction_law' = {self._friction_law!r} "
                                  "is unknown; allowed: "
                                  + ", ".join(repr(k) for k in ADHESION_LAWS))
+        # the input positions: the accessors applied to 0., 1., 2., ... (exact integers)
         at = np.arange(len(self.input_specs), dtype=float)
-
-        def positions(values):
-            return np.ascontiguousarray(np.rint(values), dtype=np.int64)
-
         mi = {"n_wheelsets": nw, "n_q": self.n_q, "carbody": int(self.carbody),
               "friction_law": FRICTION_CODES[self._friction_law],
               "carbody_start": int(io.carbody(at)[0]), "frame_start": int(io.frame_loads(at)[0]),
@@ -167,21 +164,18 @@ class BogieModel(Model):
               "frame_lateral_mass": self._frame_lateral_mass,
               "wheelset_mass": p["wheelset.mass"], "axle_load": self.contact.axle_load,
               "friction": self.contact.mu, "adhesion_factor": p["contact.adhesion_factor"]}
-        self._mi = np.array([mi[k] for k in MI_FIELDS], dtype=np.int64)
-        self._mr = np.array([float(mr[k]) for k in MR_FIELDS])
-        self.equilibrium = np.zeros(2 * self.n_q)
-        index = (positions(self._iwheels), positions(io.rails(at)), positions(io.curvature(at)),
-                 positions(io.cant(at)), positions(2.0 * io.wheel_drive_torques(at)),
-                 positions(self._ws_lat), positions(self._ws_roll), positions(self._ws_yaw))
-        arrays = (self.equilibrium, self._mass, np.ascontiguousarray(self._linear),
-                  np.ascontiguousarray(self._motor), self._inertial,
-                  np.ascontiguousarray(self.x_axles, dtype=float))
-        nwh = 2 * nw
-        self._work = (np.empty((len(self._iwheels), nwh)), np.empty((len(RAIL_ROWS), nwh)),
-                      np.empty(nwh), np.empty((5, nwh)), np.empty(nwh),
-                      np.empty((len(DIAG_ROWS), nwh)), np.empty(3))
-        self._kernel_args = (self._mi, self._mr, index, arrays, self.contact.kernel_arguments,
-                             *self._work)
+        self._mi = pack([mi[k] for k in MI_FIELDS], self._iwheels, io.rails(at),
+                        io.curvature(at), io.cant(at), 2.0 * io.wheel_drive_torques(at),
+                        self._ws_lat, self._ws_roll, self._ws_yaw, dtype=np.int64)
+        self._mr = pack([mr[k] for k in MR_FIELDS], np.zeros(2 * self.n_q), self._mass,
+                        self._linear, self._motor, self._inertial, self.x_axles)
+        self._kernel_work = np.zeros(work_size(2 * nw))
+        layout = getattr(model_layout, "py_func", model_layout)   # plain views, here
+        _, arrays, self._work = layout(self._mi, self._mr, self._kernel_work)
+        # the equilibrium about which the linear forces act: the kernel reads this view
+        self.equilibrium = arrays[0]
+        self._kernel_args = (self._mi, self._mr, *self.contact.kernel_arguments,
+                             self._kernel_work)
 
     def _rates(self, t, x, u) -> np.ndarray:
         """[velocities, accelerations] at (t [s], x, u): one call of ``kernels.bogie_rates``,
