@@ -23,7 +23,12 @@ conditions (what ``railcosim.master.simulate`` runs), and prints medians of:
   (the steps' wall time - ``diagnostics.model_time``);
 * trials per communication step (doStep calls per FMU; ``algorithm_stats["trials"]`` of
   the implicit solve, one per step for the explicit schemes);
-* master + FMI per trial [us]: master + FMI / trials (CPU; the wall-clock figure beside).
+* master + FMI per trial [us]: master + FMI / trials (CPU; the wall-clock figure beside);
+* the cost of each FMI call of a trial [us CPU], per component, at the end of the run:
+  ``Component.get`` of the connected outputs, ``Component.put`` of the connected inputs,
+  ``get_state`` + ``free_state`` and ``set_state`` (each repeated ``--calls`` times; the
+  same values set again and the saved state restored, so the run is not changed; no
+  model work: the outputs are current, and a put does not evaluate them).
 
 Only the public master API is used, so the same file measures an older commit (copy it into
 a worktree of that commit and run it with that worktree's environment).
@@ -43,6 +48,36 @@ from railcosim.master import load_scenario, load_system
 from railcosim.master.component import Component
 from railcosim.master.execution import Execution
 from railcosim.master.observers import Observer, Recording, StopConditions, recorded_signals
+
+
+class CallClock(Observer):
+    """At the end of the run: the CPU time [s] of one call of each FMI function a trial
+    makes, per component (``calls`` repetitions each, the mean)."""
+
+    def __init__(self, system, calls: int):
+        self.system, self.calls = system, calls
+        self.costs: dict[str, dict[str, float]] = {}
+
+    def finish(self, step, t, exchange):
+        for n, comp in exchange.components.items():
+            gets = comp.batch([self.system.variable(n, v).vr for v in exchange.read_names[n]])
+            puts = comp.batch([self.system.variable(n, v).vr for v in exchange.write_inputs[n]])
+            saved = comp.get_state()
+            comp.get(puts)                       # the inputs as they are, set again below
+            cost = {}
+
+            def timed(key, call):
+                c0 = time.process_time()
+                for _ in range(self.calls):
+                    call()
+                cost[key] = (time.process_time() - c0) / self.calls
+
+            timed(f"get {gets.size}", lambda: comp.get(gets))
+            timed(f"put {puts.size}", lambda: comp.put(puts))
+            timed("get+free state", lambda: comp.free_state(comp.get_state()))
+            timed("set state", lambda: comp.set_state(saved))
+            comp.free_state(saved)
+            self.costs[n] = cost
 
 
 class StepClock(Observer):
@@ -88,7 +123,7 @@ def timed_do_steps():
         Component.do_step = original
 
 
-def measure(path: Path, stop: float) -> dict:
+def measure(path: Path, stop: float, calls: int = 0) -> dict:
     """One run of the scenario at ``path`` for ``stop`` [s] as ``simulate`` runs it."""
     sc = load_scenario(path)
     sc.simulation.stop_time = min(stop, sc.simulation.stop_time)
@@ -102,6 +137,9 @@ def measure(path: Path, stop: float) -> dict:
                                recorded_signals(system, sc.output.signals),
                                sc.output.decimation),
                      StopConditions(sc.simulation.stop_when, system), clock]
+        call_clock = CallClock(system, calls)
+        if calls:
+            observers.append(call_clock)     # after the clock: not part of the steps' time
         execution.run(observers)
         cpu = time.process_time() - cpu0
     if not execution.completed:
@@ -117,7 +155,8 @@ def measure(path: Path, stop: float) -> dict:
             "master_wall_share": master_wall / step_wall,
             "trials": trials, "per_trial_cpu": master_cpu / trials,
             "per_trial_wall": master_wall / trials,
-            "steps": steps, "h": sc.simulation.step, "algorithm": sc.simulation.algorithm}
+            "steps": steps, "h": sc.simulation.step, "algorithm": sc.simulation.algorithm,
+            "calls": call_clock.costs}
 
 
 def main() -> None:
@@ -125,8 +164,10 @@ def main() -> None:
     parser.add_argument("scenario", nargs="?", type=Path, default=DEFAULT_SCENARIO)
     parser.add_argument("--stop", type=float, default=0.3, help="simulated seconds per run")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--calls", type=int, default=2000,
+                        help="repetitions of each FMI call timed at the end (0: none)")
     args = parser.parse_args()
-    runs = [measure(args.scenario, args.stop) for _ in range(args.repeat)]
+    runs = [measure(args.scenario, args.stop, args.calls) for _ in range(args.repeat)]
 
     def med(key):
         return statistics.median(r[key] for r in runs)
@@ -146,6 +187,10 @@ def main() -> None:
           f"({med('trials'):.0f} doStep calls per FMU)")
     print(f"  master + FMI per trial           {1e6 * med('per_trial_cpu'):7.1f} us CPU "
           f"({1e6 * med('per_trial_wall'):.1f} us wall)")
+    for n, cost in r0["calls"].items():
+        text = ", ".join(f"{key} {1e6 * statistics.median(r['calls'][n][key] for r in runs):.2f}"
+                         for key in cost)
+        print(f"  FMI calls of {n} [us CPU]: {text}")
 
 
 if __name__ == "__main__":

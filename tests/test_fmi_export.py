@@ -261,6 +261,85 @@ def test_serialised_state_round_trips_through_the_layer(fmu_paths, unzipped):
     host.free()
 
 
+# -- the fast Real get and set (fmus/common/fmi_access.py) -----------------------------------
+def _drive(host: Host) -> list:
+    """A scripted exchange with the bogie: sets of its inputs (a changing lateral force,
+    a state saved and restored, a NaN refused), gets of outputs, inputs, both mixed and
+    with repeats, and of a diagnostics local (always the general path); every answer."""
+    names = [v.name for v in host.md.modelVariables]
+    inputs = [host.vr(n) for n in names if host.vars[n].causality == "input"]
+    outputs = [host.vr(n) for n in names if host.vars[n].causality == "output"]
+    force = inputs[2]
+    calls = host.vr("diagnostics.rhs_calls")
+    mixed = [outputs[3], inputs[1], outputs[3], inputs[0], outputs[-1]]
+    host.fmu.exitInitializationMode()
+    answers = [host.fmu.getReal(outputs), host.fmu.getReal(inputs)]
+    base = host.fmu.getReal(inputs)
+    state = None
+    for k in range(4):
+        values = [v + 1e-4 * (k + 1) * (j % 3) for j, v in enumerate(base)]
+        host.fmu.setReal(inputs, values)
+        answers.append(host.fmu.getReal(outputs[:5]))     # fed through: evaluated lazily
+        host.fmu.setReal([force], [1e3 * k])
+        if k == 2:
+            state = host.fmu.getFMUstate()
+        host.fmu.doStep(k * 5e-4, 5e-4)
+        answers += [host.fmu.getReal(outputs), host.fmu.getReal(mixed),
+                    host.fmu.getReal(outputs[::-1] + [calls])[:-1]]
+    with pytest.raises(FMICallException):
+        host.fmu.setReal(inputs[:2], [0.5, math.nan])    # refused whole: nothing set
+    answers.append(host.fmu.getReal(inputs))
+    host.fmu.setFMUstate(state)
+    host.fmu.freeFMUstate(state)
+    host.fmu.doStep(2 * 5e-4, 5e-4)
+    answers.append(host.fmu.getReal(outputs))
+    return answers
+
+
+def _bogie_slaves(host: Host) -> list:
+    """The Python slaves of the bogie FMU that live in this process (its class's name)."""
+    import gc
+
+    return [o for o in gc.get_objects()
+            if type(o).__name__ == host.md.coSimulation.modelIdentifier]
+
+
+def test_fast_real_get_and_set_agree_bit_for_bit_with_the_general_path(fmu_paths, unzipped,
+                                                                      monkeypatch):
+    """Two bogie instances driven alike (``_drive``), the second with RAILCOSIM_FMI_FAST=0
+    (every Real get and set through pythonfmu's get_real/set_real): the same answers bit for
+    bit, the same refusal of the NaN with its message, and only the first used the fast
+    access.  After fmi2Reset the fast access serves the new slave, not the old one."""
+    if build.export_binary().command is None:
+        pytest.skip("railcosim's FMI export layer is not built here")
+    monkeypatch.delenv("RAILCOSIM_FMI_FAST", raising=False)
+    fast = Host(fmu_paths["Y32Bogie"], unzipped["Y32Bogie"], name="fast").start()
+    answers = _drive(fast)
+    fast_slaves = [o for o in _bogie_slaves(fast) if "_rcs_source_map" in vars(o)]
+    monkeypatch.setenv("RAILCOSIM_FMI_FAST", "0")
+    slow = Host(fmu_paths["Y32Bogie"], unzipped["Y32Bogie"], name="slow").start()
+    assert _drive(slow) == answers
+    assert len(fast_slaves) == 1                 # the fast one made the map, the slow none
+    assert [o for o in _bogie_slaves(slow) if "_rcs_source_map" in vars(o)] == fast_slaves
+    second = [v.name for v in fast.md.modelVariables if v.causality == "input"][1]
+    for host in (fast, slow):
+        refused = [m for m in host.errors() if "is not finite" in m]
+        assert len(refused) == 1 and refused[0].startswith(
+            f"input '{second}' = nan is not finite; fmi2SetReal refused it and set no value "
+            f"(the input keeps"), host.errors()
+    monkeypatch.delenv("RAILCOSIM_FMI_FAST")
+    outputs = [v.valueReference for v in fast.md.modelVariables if v.causality == "output"]
+    before = fast.fmu.getReal(outputs)           # after four steps and a restore
+    fast.fmu.reset()                             # a new slave at its start values
+    fast.fmu.setupExperiment(startTime=0.0)
+    fast.fmu.enterInitializationMode()
+    fast.fmu.exitInitializationMode()
+    assert fast.fmu.getReal(outputs) == answers[0] != before
+    for host in (fast, slow):
+        host.fmu.terminate()
+        host.free()
+
+
 # -- the binary and its build ---------------------------------------------------------------
 def _linux_binary(fmu: Path) -> bytes:
     with zipfile.ZipFile(fmu) as z:

@@ -60,6 +60,7 @@ from pythonfmu.default_experiment import DefaultExperiment
 from pythonfmu.enums import Fmi2Causality, Fmi2Initial, Fmi2Status, Fmi2Variability
 from pythonfmu.variables import Boolean, Integer, Real, String
 
+from .fmi_access import FastRealAccess
 from .input_history import InputHistory
 from .integrators import (METHODS, RHS_PER_STEP, ROSENBROCK_METHODS, DenseW, SecondOrderW,
                           fd_columns, rosenbrock_w_step)
@@ -113,7 +114,7 @@ _SOLVER_NAMES = frozenset(p.name for p in SOLVER_PARAMETERS)
 _FMI_TYPES = {"real": Real, "integer": Integer, "boolean": Boolean, "string": String}
 
 
-class ModelSlave(Fmi2Slave):
+class ModelSlave(FastRealAccess, Fmi2Slave):
     """Co-simulation FMU around ``model_class`` (set by each concrete FMU)."""
 
     model_class: type[Model] = Model
@@ -322,11 +323,15 @@ class ModelSlave(Fmi2Slave):
         raise InputError(messages[0])
 
     def get_real(self, vrs):
+        self._current_outputs()
+        return super().get_real(vrs)
+
+    def _current_outputs(self) -> None:
+        """Bring the outputs up to date before a read (also fmi_access's fast get)."""
         if self._model is None:
             self._provisional_outputs()
         elif self._dirty:
             self._refresh_outputs()
-        return super().get_real(vrs)
 
     def log(self, msg, status=Fmi2Status.ok, category=None, debug=None):
         # the host's logger treats the message as a printf format

@@ -23,7 +23,9 @@
  *    process exit, so free + instantiate again, unload + reload and process exit are safe;
  *  - takes the GIL with PyGILState_Ensure/Release in every call, from any thread;
  *  - makes one Python call per fmi2Get/Set call, the value references a tuple kept per
- *    instance (no object made when a master repeats its references) and the values
+ *    instance (no object made when a master repeats its references); Reals the slave
+ *    serves by its fast access (ModelSlave's inputs and outputs, fmus/common/
+ *    fmi_access.py) are copied as one block of doubles, vectorised in Python, the others
  *    converted in C from and to the one list the slave's API takes.
  *
  * Python is reached only through the stable ABI (Py_LIMITED_API 3.10), by pointers looked
@@ -35,6 +37,7 @@
 
 #include <dlfcn.h>
 #include <limits.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -91,7 +94,7 @@ typedef struct {
     X(PyBytes_AsStringAndSize) X(PyFloat_FromDouble) X(PyFloat_AsDouble) \
     X(PyLong_FromLong) X(PyLong_FromUnsignedLong) X(PyBool_FromLong) X(PyList_New) X(PyList_SetItem) X(PyList_Size) X(PyList_GetItem) \
     X(PyTuple_Size) X(PyTuple_GetItem) X(PyLong_AsLong) X(PyErr_Occurred) X(PyErr_Fetch) \
-    X(PyErr_NormalizeException) X(PyErr_Clear)
+    X(PyErr_NormalizeException) X(PyErr_Clear) X(PyLong_AsVoidPtr)
 
 #define RCS_DECLARE(name) static __typeof__(&name) py_##name;
 RCS_PY_API(RCS_DECLARE)
@@ -112,10 +115,20 @@ static char g_why[1024];       /* why not, once tried */
 #define RCS_STATE_MAGIC 0x52435353u      /* "RCSS" */
 
 typedef struct {
+    int slot;                   /* the kind of call (VR_GET_REAL, ...); unused: no tuple */
+    unsigned long used;         /* when last used (the least recent one is replaced) */
     fmi2ValueReference *vr;     /* a copy of the host's array */
     size_t n;
     PyObject *tuple;            /* the same as a tuple of ints */
+    int asked;                  /* the slave was asked for a fast access of these (Reals) */
+    PyObject *fast;             /* its answer (call, address, n), or NULL: none */
+    PyObject *call;             /* borrowed from fast: the Python call of no argument */
+    double *buffer;             /* the n doubles that call reads (set) or fills (get) */
 } VrCache;
+
+/* value reference sets remembered per instance: a master gets its connected outputs on
+ * every trial and, between them, the recorded signals and stop conditions */
+#define RCS_VR_CACHE 16
 
 typedef struct {
     unsigned magic;
@@ -126,7 +139,8 @@ typedef struct {
     size_t n_categories;
     PyObject *cls, *slave, *queue;
     PyObject *strings;          /* the str behind the last fmi2GetString's pointers */
-    VrCache vr_cache[8];        /* the last value references of each kind of get and set */
+    VrCache vr_cache[RCS_VR_CACHE];   /* recent value references of the gets and sets */
+    unsigned long calls;        /* the vr_cache's clock */
     double last_successful_time;
 } Instance;
 
@@ -493,14 +507,16 @@ static void release_instance(Instance *inst)
     if (RCS_PYTHON_ALIVE()) {
         PyGILState_STATE gil = py_PyGILState_Ensure();
         unref(&inst->strings);
-        for (size_t i = 0; i < sizeof inst->vr_cache / sizeof *inst->vr_cache; i++)
+        for (size_t i = 0; i < RCS_VR_CACHE; i++) {
             unref(&inst->vr_cache[i].tuple);
+            unref(&inst->vr_cache[i].fast);
+        }
         unref(&inst->queue);
         unref(&inst->slave);
         unref(&inst->cls);
         py_PyGILState_Release(gil);
     }
-    for (size_t i = 0; i < sizeof inst->vr_cache / sizeof *inst->vr_cache; i++)
+    for (size_t i = 0; i < RCS_VR_CACHE; i++)
         free(inst->vr_cache[i].vr);
     for (size_t i = 0; i < inst->n_categories; i++)
         free(inst->categories[i]);
@@ -526,6 +542,10 @@ static int new_slave(Instance *inst, const char *resources, int visible)
     }
     unref(&inst->slave);
     unref(&inst->queue);
+    for (size_t i = 0; i < RCS_VR_CACHE; i++) {   /* they belong to the old slave */
+        unref(&inst->vr_cache[i].fast);
+        inst->vr_cache[i].asked = 0;
+    }
     inst->slave = slave;
     inst->queue = queue;
     inst->last_successful_time = 0.0;
@@ -694,18 +714,39 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c)
 }
 
 /* ---- values -------------------------------------------------------------------------- */
-/* One Python call per fmi2Get/Set call: slave.get_real(vrs) / slave.set_real(vrs, values)
- * as pythonfmu's binary makes them, with the value references as a tuple kept per instance
- * and kind of call (a master asks for the same references every step: no object is made
- * then), and the values converted in C from and to the one list the slave's API takes. */
+/* One Python call per fmi2Get/Set call, with the value references as a tuple kept per
+ * instance and kind of call (a master asks for the same references every step: no object
+ * is made then).
+ *
+ * Reals take a fast path where the slave offers one: the first time it sees a set of
+ * references, this layer asks slave._rcs_real_access(setting, vrs) (fmus/common/
+ * fmi_access.py) for (call, address, n): a Python call of no argument and the address of
+ * the n doubles it fills (a get) or reads (a set), in memory the answer keeps alive.  A
+ * get is then call() and a copy of the doubles; a set of finite values a copy and call().
+ * No Python list, float or getter per variable.  A None answer (a reference the fast path
+ * does not serve, or a slave without the method) keeps these references on the general
+ * path: slave.get_real(vrs) / slave.set_real(vrs, values) as pythonfmu's binary makes them,
+ * the values converted in C from and to the one list that API takes.  So does a set with
+ * a value that is not finite: the slave refuses it there, with its own messages. */
 enum { VR_GET_REAL, VR_GET_INTEGER, VR_GET_BOOLEAN, VR_GET_STRING,
        VR_SET_REAL, VR_SET_INTEGER, VR_SET_BOOLEAN, VR_SET_STRING };
 
-static PyObject *vr_tuple(Instance *inst, int slot, const fmi2ValueReference vr[], size_t nvr)
+/* the cache entry of these references for this kind of call, its tuple made (GIL held;
+ * NULL: out of memory, a Python error set) */
+static VrCache *vr_entry(Instance *inst, int slot, const fmi2ValueReference vr[], size_t nvr)
 {
-    VrCache *k = &inst->vr_cache[slot];
-    if (k->tuple != NULL && k->n == nvr && memcmp(k->vr, vr, nvr * sizeof *vr) == 0)
-        return ref(k->tuple);
+    VrCache *oldest = &inst->vr_cache[0];   /* an unused entry, else the least recent */
+    inst->calls++;
+    for (size_t i = 0; i < RCS_VR_CACHE; i++) {
+        VrCache *k = &inst->vr_cache[i];
+        if (k->tuple != NULL && k->slot == slot && k->n == nvr
+            && memcmp(k->vr, vr, nvr * sizeof *vr) == 0) {
+            k->used = inst->calls;
+            return k;
+        }
+        if ((k->tuple ? k->used : 0) < (oldest->tuple ? oldest->used : 0))
+            oldest = k;
+    }
     PyObject *t = py_PyTuple_New((Py_ssize_t)nvr);
     for (size_t i = 0; t != NULL && i < nvr; i++) {
         PyObject *item = py_PyLong_FromUnsignedLong(vr[i]);
@@ -715,27 +756,92 @@ static PyObject *vr_tuple(Instance *inst, int slot, const fmi2ValueReference vr[
             py_PyTuple_SetItem(t, (Py_ssize_t)i, item);   /* steals item */
     }
     fmi2ValueReference *copy = t != NULL ? malloc(nvr * sizeof *vr) : NULL;
-    if (copy != NULL) {
-        memcpy(copy, vr, nvr * sizeof *vr);
-        free(k->vr);
-        unref(&k->tuple);
-        k->vr = copy;
-        k->n = nvr;
-        k->tuple = ref(t);
+    if (copy == NULL) {
+        unref(&t);
+        return NULL;
     }
-    return t;
+    memcpy(copy, vr, nvr * sizeof *vr);
+    VrCache *k = oldest;
+    free(k->vr);
+    unref(&k->tuple);
+    unref(&k->fast);
+    k->slot = slot;
+    k->vr = copy;
+    k->n = nvr;
+    k->tuple = t;
+    k->asked = 0;
+    k->used = inst->calls;
+    return k;
+}
+
+/* the slave's fast access of a Real get or set of k's references into k (GIL held);
+ * 0 with a Python error set if asking failed */
+static int ask_fast(Instance *inst, VrCache *k, int setting)
+{
+    k->asked = 1;
+    PyObject *m = method(inst->slave, "_rcs_real_access");
+    if (m == NULL) {                      /* not a railcosim slave: the general path */
+        py_PyErr_Clear();
+        return 1;
+    }
+    PyObject *r = invoke(m, 2, py_PyBool_FromLong(setting), ref(k->tuple));
+    py_Py_DecRef(m);
+    if (r == NULL)
+        return 0;
+    if (r == py_None) {
+        py_Py_DecRef(r);
+        return 1;
+    }
+    PyObject *call = py_PyTuple_Size(r) == 3 ? py_PyTuple_GetItem(r, 0) : NULL;
+    void *address = call ? py_PyLong_AsVoidPtr(py_PyTuple_GetItem(r, 1)) : NULL;
+    long n = address ? py_PyLong_AsLong(py_PyTuple_GetItem(r, 2)) : -1;
+    if (n != (long)k->n || py_PyErr_Occurred()) {
+        py_PyErr_Clear();
+        py_Py_DecRef(r);
+        emit(inst, fmi2Warning, NULL, "the slave's _rcs_real_access answered neither None "
+             "nor (call, address, n) for these value references: they take the general "
+             "path");
+        return 1;
+    }
+    k->fast = r;
+    k->call = call;
+    k->buffer = (double *)address;
+    return 1;
 }
 
 typedef enum { KIND_REAL, KIND_INTEGER, KIND_BOOLEAN, KIND_STRING } Kind;
 static const char *const GETTERS[] = {"get_real", "get_integer", "get_boolean", "get_string"};
 static const char *const SETTERS[] = {"set_real", "set_integer", "set_boolean", "set_string"};
 
+/* fmi2GetReal / fmi2SetReal by the fast access of k (GIL held) */
+static fmi2Status fast_real(Instance *inst, const char *function, VrCache *k, int setting,
+                            fmi2Real values[])
+{
+    if (setting)
+        memcpy(k->buffer, values, k->n * sizeof *values);
+    PyObject *r = py_PyObject_CallObject(k->call, NULL);
+    if (r == NULL)
+        return fail(inst, function);
+    py_Py_DecRef(r);
+    if (!setting)
+        memcpy(values, k->buffer, k->n * sizeof *values);
+    flush_log(inst);
+    return fmi2OK;
+}
+
 /* inst->slave.get_<kind>(vrs) into values[] (GIL held) */
 static fmi2Status get_values(Instance *inst, const char *function, Kind kind,
                              const fmi2ValueReference vr[], size_t nvr, void *values)
 {
+    VrCache *k = vr_entry(inst, VR_GET_REAL + (int)kind, vr, nvr);
+    if (k == NULL)
+        return fail(inst, function);
+    if (kind == KIND_REAL && !k->asked && !ask_fast(inst, k, 0))
+        return fail(inst, function);
+    if (k->fast != NULL)
+        return fast_real(inst, function, k, 0, values);
     PyObject *m = method(inst->slave, GETTERS[kind]);
-    PyObject *list = m ? invoke(m, 1, vr_tuple(inst, VR_GET_REAL + (int)kind, vr, nvr)) : NULL;
+    PyObject *list = m ? invoke(m, 1, ref(k->tuple)) : NULL;
     unref(&m);
     if (list == NULL)
         return fail(inst, function);
@@ -791,6 +897,18 @@ static fmi2Status get_values(Instance *inst, const char *function, Kind kind,
 static fmi2Status set_values(Instance *inst, const char *function, Kind kind,
                              const fmi2ValueReference vr[], size_t nvr, const void *values)
 {
+    VrCache *k = vr_entry(inst, VR_SET_REAL + (int)kind, vr, nvr);
+    if (k == NULL)
+        return fail(inst, function);
+    if (kind == KIND_REAL) {
+        if (!k->asked && !ask_fast(inst, k, 1))
+            return fail(inst, function);
+        int finite = 1;
+        for (size_t i = 0; finite && i < nvr; i++)
+            finite = isfinite(((const fmi2Real *)values)[i]);
+        if (k->fast != NULL && finite)
+            return fast_real(inst, function, k, 1, (fmi2Real *)values);
+    }
     PyObject *list = py_PyList_New((Py_ssize_t)nvr);
     for (size_t i = 0; list != NULL && i < nvr; i++) {
         PyObject *item;
@@ -810,8 +928,7 @@ static fmi2Status set_values(Instance *inst, const char *function, Kind kind,
             py_PyList_SetItem(list, (Py_ssize_t)i, item);   /* steals item */
     }
     PyObject *m = list != NULL ? method(inst->slave, SETTERS[kind]) : NULL;
-    PyObject *r = m ? invoke(m, 2, vr_tuple(inst, VR_SET_REAL + (int)kind, vr, nvr), ref(list))
-                    : NULL;
+    PyObject *r = m ? invoke(m, 2, ref(k->tuple), ref(list)) : NULL;
     unref(&m);
     unref(&list);
     if (r == NULL)
