@@ -132,3 +132,20 @@ def test_the_point_contact_data_are_the_vectorised_ones():
     point = np.array([point_contact_data(a, b, HERTZ_TABLE, KALKER_TABLE)
                       for a, b in zip(A, B)]).T
     np.testing.assert_allclose(point, vector, rtol=1e-13, atol=0.0)
+
+
+def test_one_kernel_call_per_derivative(monkeypatch):
+    """``derivatives`` is one call of ``kernels.bogie_rates`` (the contact inside it), and
+    ``derivatives_kernel`` hands a compiled integrator the same right-hand side."""
+    from railcosim.fmus.bogie import model as bogie_model
+    calls = []
+    rates = bogie_model.bogie_rates
+    monkeypatch.setattr(bogie_model, "bogie_rates", lambda *a: calls.append(1) or rates(*a))
+    for name in ("y32-carbody-curve", "coco-default"):
+        m = cases.build(name)
+        t, x, u = cases.point(name, m)
+        calls.clear()
+        dx = m.derivatives(t, x, u)
+        assert len(calls) == 1
+        kernel, arguments = m.derivatives_kernel
+        np.testing.assert_array_equal(kernel(*arguments, x, u), dx)

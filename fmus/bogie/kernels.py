@@ -437,3 +437,11 @@ def bogie_rates(t, x, u, mi, mr, ci, cr, tables, work):
             rates[nq + roll] += gyro * x[nq + yaw] / mass[roll]
             rates[nq + yaw] -= gyro * x[nq + roll] / mass[yaw]
     return rates
+
+
+@kernel
+def bogie_derivatives(mi, mr, ci, cr, tables, work, x, u):
+    """:func:`bogie_rates` in the form ``kernel(*arguments, x, u)`` of the models'
+    ``derivatives_kernel`` (for a compiled integrator): the rates do not depend on the time
+    (it only moves the position a bogie running alone leaves in ``work``, taken at t = 0)."""
+    return bogie_rates(0.0, x, u, mi, mr, ci, cr, tables, work)

@@ -63,8 +63,8 @@ from ..common.model import Model, Parameter, ParameterError, StateGroup, Variabl
 from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
 from .interface import RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
-from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, bogie_rates, friction,
-                      model_layout, motion, pack, work_size)
+from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, bogie_derivatives, bogie_rates,
+                      friction, model_layout, motion, pack, work_size)
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
 from .suspension import FRAME_DOF, WHEELSET_DOF, primary_matrices
 
@@ -530,6 +530,15 @@ class BogieModel(Model):
     # -- equations -----------------------------------------------------------------------
     # ``kernels.bogie_rates`` (the equations of the module docstring, compiled) through
     # ``_rates``
+
+    @property
+    def derivatives_kernel(self):
+        """(kernel, arguments) with dx/dt = kernel(*arguments, x, u): the compiled right-hand
+        side (``kernels.bogie_derivatives``) and the model's packed constants and work
+        array, for a compiled integrator that evaluates the bogie inside its own loop (the
+        derivatives do not depend on time t)."""
+        return bogie_derivatives, (self._mi, self._mr, *self.contact.kernel_arguments,
+                                   self._kernel_work)
 
     def derivatives(self, t, x, u):
         key = self._acc_key
