@@ -5,23 +5,29 @@
 
 Two cases, each run with RK4 at today's internal step and with the linearly implicit
 Rosenbrock-W methods (``fmus/common/integrators.py``) at one internal step per communication
-step, the runs of one repeat alternating (CPU time, ``time.process_time`` of the whole run
-in this process, median of ``--repeat``; the machine is shared, so only the ratios measured
-side by side mean much):
+step (Jacobian of the damping block refreshed every 10 ms), the runs of one repeat
+alternating, after one short warm-up run of each (numba's compile cache, the FMU builds).
+CPU time is ``time.process_time`` of the whole run in this process (the FMUs run
+in-process), median of ``--repeat``; the machine is shared, so only ratios measured side by
+side mean much.
 
 1. ``defect``: ``scenarios/y32_defect_4.6mm.toml`` (the Y32 bogie on the elastic track in
    flange contact, implicit interface solve at H = 0.5 ms) to ``--defect-stop`` s: RK4 at
-   0.25 ms (the scenario's ``solver_step``) against ros2 / ros34pw2 at 0.5 ms.  Printed:
-   the peak guiding force of the leading wheelset (the larger of left and right, max over
-   time, as ``validation/coupling_study.py``) and its error against the monolithic
-   reference (``railcosim run --monolithic``: DOP853 at rtol 1e-8, the same models in one
-   ODE), the largest difference of the time history of the guiding force and of the
-   leading wheelset's lateral displacement from RK4's, relative to their peaks, and the
-   trials (doSteps per component) per communication step;
-2. ``startup``: ``scenarios/startup_060EA.toml`` (the 060-EA Co-Co locomotive at 0-2 m/s,
-   Jacobi at H = 1 ms) to ``--startup-stop`` s: RK4 at 0.1 ms (the scenario's) against the
-   Rosenbrock-W methods at 1 ms; the largest differences from RK4 of the axle's tractive
-   force, the speed and the total tractive force, relative to their peaks.
+   0.25 ms (the scenario's ``solver_step``) against ros34pw2 / ros2 at 0.5 ms.  The
+   reference is the monolithic run (``railcosim run --monolithic``: DOP853 at rtol 1e-8, the
+   same models in one ODE, the same communication points).  Printed: the peak guiding force
+   of the leading wheelset (the larger of left and right, max over time, as
+   ``validation/coupling_study.py``) and its error against the reference's, and the largest
+   difference of the time histories of that guiding force and of the leading wheelset's
+   lateral displacement from the reference's, relative to their peaks; the trials (doSteps
+   per component) per communication step;
+2. ``startup``: ``scenarios/startup_060EA.toml`` (the 060-EA Co-Co locomotive from
+   standstill, Jacobi at H = 1 ms) to ``--startup-stop`` s: RK4 at 0.1 ms (the scenario's)
+   against the Rosenbrock-W methods at 1 ms.  The reference is RK4 at 0.05 ms (converged:
+   ros34pw2 at 0.1, 0.5 and 1 ms agree with it to 0.1 %, while RK4 at 0.1 ms, at its
+   stability limit near standstill, gives -6.5 kN for +2.9 kN at t = 0.05 s); printed: the
+   largest differences from it of the first axle's tractive force, the speed and the total
+   tractive force, relative to their peaks.
 
 The settings measured are the ones in ``CASES`` below; the scenarios' own defaults are not
 changed here.
@@ -49,17 +55,20 @@ LATERAL = "bogie.axle1.wheelset.lateral"
 STARTUP_SIGNALS = ("bogie1.axle1.tractive_force", "loco.vehicle.speed",
                    "loco.traction.total_force")
 
-#: case -> (scenario, [(label, solver parameters of every component with states)])
+ROS = {"solver.jacobian": "damping", "solver.jacobian_interval": 0.01}  #: [s]
+#: case -> (scenario, reference (None: the monolithic run), [(label, solver parameters of
+#: every component with states)])
 CASES = {
-    "defect": ("scenarios/y32_defect_4.6mm.toml", [
+    "defect": ("scenarios/y32_defect_4.6mm.toml", None, [
         ("rk4 0.25 ms", {"solver.method": "rk4", "solver.step": 2.5e-4}),
-        ("ros2 0.5 ms", {"solver.method": "ros2", "solver.step": 5e-4}),
-        ("ros34pw2 0.5 ms", {"solver.method": "ros34pw2", "solver.step": 5e-4}),
+        ("ros34pw2 0.5 ms", {"solver.method": "ros34pw2", "solver.step": 5e-4, **ROS}),
+        ("ros2 0.5 ms", {"solver.method": "ros2", "solver.step": 5e-4, **ROS}),
     ]),
-    "startup": ("scenarios/startup_060EA.toml", [
+    "startup": ("scenarios/startup_060EA.toml",
+                ("rk4 0.05 ms", {"solver.method": "rk4", "solver.step": 5e-5}), [
         ("rk4 0.1 ms", {"solver.method": "rk4", "solver.step": 1e-4}),
-        ("ros2 1 ms", {"solver.method": "ros2", "solver.step": 1e-3}),
-        ("ros34pw2 1 ms", {"solver.method": "ros34pw2", "solver.step": 1e-3}),
+        ("ros34pw2 1 ms", {"solver.method": "ros34pw2", "solver.step": 1e-3, **ROS}),
+        ("ros2 1 ms", {"solver.method": "ros2", "solver.step": 1e-3, **ROS}),
     ]),
 }
 
@@ -99,29 +108,34 @@ def history_difference(res, ref, name: str) -> float:
     return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
 
 
-def monolithic_peak(path: str, stop: float) -> float:
+def monolithic_results(path: str, stop: float):
     sc = load_scenario(ROOT / path)
     sc.simulation.stop_time = stop
-    run = simulate_monolithic(sc, tempfile.mkdtemp(prefix="railcosim_integrators_mono_"))
-    return peak_guiding(run.results)
+    return simulate_monolithic(sc, tempfile.mkdtemp(prefix="railcosim_integrators_")).results
 
 
 def measure(case: str, stop: float, repeat: int) -> None:
-    path, variants = CASES[case]
+    path, reference, variants = CASES[case]
+    for _, solver in variants:                     # warm-up: compile caches, FMU builds
+        run_case(path, 0.01, solver)
     runs: dict[str, list[dict]] = {label: [] for label, _ in variants}
     for _ in range(repeat):
         for label, solver in variants:
             runs[label].append(run_case(path, stop, solver))
-    base = runs[variants[0][0]][0]["results"]
     print(f"\n{case}: {path} to {stop:g} s, CPU time median of {repeat}, alternately")
-    if case == "defect":
-        ref_peak = monolithic_peak(path, stop)
-        print(f"monolithic reference peak guiding force {ref_peak / 1e3:.4f} kN")
+    if reference is None:
+        ref = monolithic_results(path, stop)
+        ref_peak = peak_guiding(ref)
+        print(f"reference: monolithic, peak guiding force {ref_peak / 1e3:.4f} kN")
         print(f"{'integrator':>16} {'CPU [s]':>8} {'CPU/sim s':>10} {'trials/step':>12} "
-              f"{'peak Y [kN]':>12} {'vs mono':>8} {'dY hist':>8} {'dy hist':>8}")
+              f"{'peak Y [kN]':>12} {'vs ref':>8} {'dY hist':>8} {'dy hist':>8}")
     else:
+        ref_run = run_case(path, stop, reference[1])
+        ref = ref_run["results"]
+        print(f"reference: {reference[0]}" + ("" if ref_run["completed"]
+                                              else f" FAILED: {ref_run['error']}"))
         print(f"{'integrator':>16} {'CPU [s]':>8} {'CPU/sim s':>10} "
-              + " ".join(f"{'d ' + s.split('.')[-1]:>14}" for s in STARTUP_SIGNALS))
+              + " ".join(f"{'d ' + s.split('.')[-1]:>16}" for s in STARTUP_SIGNALS))
     cpu0 = None
     for label, _ in variants:
         rs = runs[label]
@@ -129,19 +143,20 @@ def measure(case: str, stop: float, repeat: int) -> None:
         cpu0 = cpu0 or cpu
         res = rs[0]["results"]
         if not rs[0]["completed"]:
-            print(f"{label:>16} failed: {rs[0]['error']}")
+            print(f"{label:>16} {cpu:8.2f} failed: {rs[0]['error'][:200]}")
             continue
-        if case == "defect":
+        if reference is None:
             peak = peak_guiding(res)
-            dY = max(history_difference(res, base, g) for g in GUIDING)
+            dY = max(history_difference(res, ref, g) for g in GUIDING)
             print(f"{label:>16} {cpu:8.2f} {cpu / stop:10.2f} {rs[0]['trials']:12.2f} "
-                  f"{peak / 1e3:12.4f} {100 * (peak / ref_peak - 1):+7.2f}% {dY:8.1e} "
-                  f"{history_difference(res, base, LATERAL):8.1e}")
+                  f"{peak / 1e3:12.4f} {100 * (peak / ref_peak - 1):+7.3f}% {dY:8.1e} "
+                  f"{history_difference(res, ref, LATERAL):8.1e}")
         else:
             print(f"{label:>16} {cpu:8.2f} {cpu / stop:10.2f} "
-                  + " ".join(f"{history_difference(res, base, s):14.1e}"
+                  + " ".join(f"{history_difference(res, ref, s):16.1e}"
                              for s in STARTUP_SIGNALS))
-        print(f"{'':>16} CPU ratio to {variants[0][0]}: {cpu / cpu0:.3f}")
+        each = ", ".join(f"{r['cpu']:.2f}" for r in rs)
+        print(f"{'':>16} CPU ratio to {variants[0][0]}: {cpu / cpu0:.3f} (runs: {each} s)")
 
 
 def main(argv=None) -> None:

@@ -153,27 +153,17 @@ RHS_PER_STEP: dict[str, int] = {"rk4": 4, "heun": 2, "euler": 1,
 def rosenbrock_w_step(method: RosenbrockW, f: Rhs, t: float, x: np.ndarray, h: float,
                       solve: Solve) -> np.ndarray:
     """One step ``h`` [s] of the Rosenbrock-W ``method`` from (t, x); ``solve(r)`` returns
-    ``(I/(h gamma) - J)^-1 r`` for the step's ``h`` (``DenseW`` or ``SecondOrderW``)."""
+    ``(I/(h gamma) - J)^-1 r`` for the step's ``h`` (``DenseW`` or ``SecondOrderW``).  The
+    stages are rows of one array, so that each stage's state and right-hand side take one
+    product with a row of the coefficients."""
     a, c, times = method.a, method.c, method.times
-    stages: list[np.ndarray] = []
-    for i in range(method.stages):
-        xi = x
-        rhs_extra = None
-        for j in range(i):
-            if a[i, j] != 0.0:
-                xi = xi + a[i, j] * stages[j]
-            if c[i, j] != 0.0:
-                term = (c[i, j] / h) * stages[j]
-                rhs_extra = term if rhs_extra is None else rhs_extra + term
-        r = f(t + times[i] * h, xi)
-        if rhs_extra is not None:
-            r = r + rhs_extra
-        stages.append(solve(r))
-    out = x
-    for mi, ui in zip(method.m, stages):
-        if mi != 0.0:
-            out = out + mi * ui
-    return out
+    stages = np.empty((method.stages, len(x)))
+    stages[0] = solve(f(t, x))
+    for i in range(1, method.stages):
+        done = stages[:i]
+        r = f(t + times[i] * h, x + a[i, :i] @ done)
+        stages[i] = solve(r + (c[i, :i] / h) @ done)
+    return x + method.m @ stages
 
 
 class DenseW:
@@ -202,7 +192,7 @@ class SecondOrderW:
                  damping: np.ndarray, h: float, gamma: float):
         s = 1.0 / (h * gamma)
         self.s, self.n = s, n
-        self.q, self.v = positions, rates
+        self.q, self.v = _as_slice(positions), _as_slice(rates)
         self.k = stiffness
         matrix = s * np.eye(len(rates)) - damping
         if stiffness is not None:
@@ -212,6 +202,7 @@ class SecondOrderW:
         rest[positions] = False
         rest[rates] = False
         self.rest = np.flatnonzero(rest)
+        self.rest_only = self.rest.size == 0
 
     def __call__(self, r: np.ndarray) -> np.ndarray:
         s = self.s
@@ -223,9 +214,17 @@ class SecondOrderW:
         out = np.empty(self.n)
         out[self.v] = uv
         out[self.q] = (rq + uv) / s
-        if self.rest.size:
+        if not self.rest_only:
             out[self.rest] = r[self.rest] / s
         return out
+
+
+def _as_slice(indices: np.ndarray):
+    """``indices`` as a slice when they are consecutive (cheaper to index), else as is."""
+    indices = np.asarray(indices, dtype=int)
+    if indices.size and np.array_equal(indices, np.arange(indices[0], indices[0] + indices.size)):
+        return slice(int(indices[0]), int(indices[0]) + int(indices.size))
+    return indices
 
 
 def fd_columns(f: Rhs, t: float, x: np.ndarray, columns: np.ndarray,
