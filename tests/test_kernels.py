@@ -111,10 +111,16 @@ def f(x, out):
     for i in range(x.size):
         out[i] = SCALE * y[i]
     return out.sum()
+
+
+@kernel
+def twice(fn, x):
+    """A kernel taking a kernel (as a compiled integrator takes a right-hand side)."""
+    return fn(fn(x)).sum()
 '''
 
-#: In a fresh interpreter: for each (folder, package) pair, f of that package's copy, the
-#: message of the ValueError its callee raises, and the cache figures of that copy.
+#: In a fresh interpreter: for each (folder, package) pair, f + twice(g) of that package's
+#: copy, the message of the ValueError its callee raises, and the cache figures of that copy.
 LOAD = """
 import importlib, json, sys
 import numpy as np
@@ -122,7 +128,7 @@ rows = []
 for folder, package in zip(sys.argv[1::2], sys.argv[2::2]):
     sys.path.insert(0, folder)
     caller = importlib.import_module(package + ".demo.caller")
-    value = caller.f(np.arange(3.0), np.empty(3))
+    value = caller.f(np.arange(3.0), np.empty(3)) + caller.twice(caller.g, np.arange(3.0))
     try:
         caller.f(np.array([1e301]), np.empty(1))
         message = None
@@ -151,6 +157,11 @@ def _tree(folder: Path, package: str, callee: str = CALLEE) -> list[str]:
     return [str(folder), package]
 
 
+def _expected(offset: float) -> float:
+    x = np.arange(3.0)
+    return 2 * np.sqrt(x ** 2 + offset).sum() + np.sqrt(x ** 2 + 2 * offset).sum()
+
+
 def _files(cache: Path) -> list[Path]:
     return sorted(p for p in cache.rglob("*") if p.is_file())
 
@@ -160,10 +171,10 @@ def test_a_copy_in_a_new_folder_under_another_name_compiles_nothing(tmp_path):
     env = _env(RAILCOSIM_CACHE_DIR=cache)
     one = _tree(tmp_path / "one", "rcs_demo_1111")
     two = _tree(tmp_path / "two", "rcs_demo_2222")
-    expected = 2 * np.sqrt(np.arange(3.0) ** 2 + 1.0).sum()
+    expected = _expected(1.0)
 
     (first,) = json.loads(_python(LOAD, *one, env=env))
-    assert first["compiled"] >= 2 and first["loaded"] == 0       # f and its callee g
+    assert first["compiled"] >= 3 and first["loaded"] == 0       # f, its callee g, twice
     assert first["value"] == pytest.approx(expected, rel=1e-15)
     assert first["message"] == "g: x[0] too large"
     files = _files(cache)
@@ -186,8 +197,7 @@ def test_a_change_in_a_callees_file_recompiles_its_callers(tmp_path):
                                                                       "OFFSET = 4.0"))
     (row,) = json.loads(_python(LOAD, *changed, env=env))
     assert row["compiled"] >= 2
-    assert row["value"] == pytest.approx(2 * np.sqrt(np.arange(3.0) ** 2 + 4.0).sum(),
-                                         rel=1e-15)
+    assert row["value"] == pytest.approx(_expected(4.0), rel=1e-15)
 
 
 def test_a_corrupt_cache_recompiles_and_is_rewritten(tmp_path):
@@ -209,8 +219,7 @@ def test_an_unusable_cache_folder_still_runs_the_kernels(tmp_path):
     blocker.write_text("not a folder")
     one = _tree(tmp_path / "one", "rcs_demo_1111")
     (row,) = json.loads(_python(LOAD, *one, env=_env(RAILCOSIM_CACHE_DIR=blocker / "x")))
-    assert row["value"] == pytest.approx(2 * np.sqrt(np.arange(3.0) ** 2 + 1.0).sum(),
-                                         rel=1e-15)
+    assert row["value"] == pytest.approx(_expected(1.0), rel=1e-15)
     assert row["message"] == "g: x[0] too large"
 
 

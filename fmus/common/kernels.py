@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import importlib
 import io
 import os
 import pickle
@@ -78,6 +79,7 @@ def kernel(function=None, **options):
         cache = opts.pop("cache", True)
         dispatcher = numba.njit(**opts)(fn)
         if cache and hasattr(dispatcher, "enable_caching"):
+            dispatcher._railcosim_kernel = True
             _attach_cache(dispatcher)
             KERNELS.append(dispatcher)
         return dispatcher
@@ -204,6 +206,8 @@ def _renamer(saved_module: str, saved_prefix: str | None, module: str,
 if COMPILED:
     from numba.core import caching as _caching
     from numba.core import environment as _environment
+    from numba.core import serialize as _serialize
+    from numba.core.dispatcher import Dispatcher as _Dispatcher
 
     class _TreeLocator(_caching._CacheLocator):
         """numba cache locator keyed by the content of the kernel's source tree."""
@@ -237,8 +241,20 @@ if COMPILED:
     class _TreeCacheImpl(_caching.CompileResultCacheImpl):
         _locator_classes = [_TreeLocator]
 
+    _KIND = "railcosim-kernel"
+
+    class _Pickler(_serialize.NumbaPickler):
+        """numba's pickler; a kernel (a dispatcher made by :func:`kernel`, e.g. the type of
+        a kernel passed to a kernel) by its module and name, not by value."""
+
+        def persistent_id(self, obj):
+            if isinstance(obj, _Dispatcher) and getattr(obj, "_railcosim_kernel", False):
+                return (_KIND, obj.py_func.__module__, obj.py_func.__qualname__)
+            return None
+
     class _Unpickler(pickle.Unpickler):
-        """Rebuilds numba's function environments under this process's module names."""
+        """Rebuilds numba's function environments, and finds the kernels, under this
+        process's module names (``rename``)."""
 
         def __init__(self, data, rename):
             super().__init__(io.BytesIO(data))
@@ -253,30 +269,56 @@ if COMPILED:
                 return rebuild_env
             return super().find_class(module, name)
 
+        def persistent_load(self, pid):
+            kind, module, qualname = pid
+            if kind != _KIND:
+                raise pickle.UnpicklingError(f"unknown persistent id {pid!r}")
+            obj = importlib.import_module(self._rename(module))
+            for part in qualname.split("."):
+                obj = getattr(obj, part)
+            if not isinstance(obj, _Dispatcher):
+                raise pickle.UnpicklingError(f"{module}.{qualname} is no kernel here")
+            return obj
+
     class _IndexFile(_caching.IndexDataCacheFile):
-        """numba's index and data files, robust and independent of module names."""
+        """numba's index and data files, robust and independent of module names: each
+        holds the module and package names it was written under beside numba's pickle
+        (made by :class:`_Pickler`, read by :class:`_Unpickler` with those names mapped
+        to this process's)."""
 
         def __init__(self, cache_path, filename_base, source_stamp, locator):
             super().__init__(cache_path, filename_base, source_stamp)
             self._module_name = locator._module
             self._prefix = locator._prefix
 
+        def _dump(self, obj):
+            with io.BytesIO() as buf:
+                _Pickler(buf, protocol=4).dump(obj)
+                inner = buf.getvalue()
+            return pickle.dumps((_LAYOUT, self._module_name, self._prefix, inner), protocol=4)
+
+        def _undump(self, data):
+            layout, saved_module, saved_prefix, inner = pickle.loads(data)
+            if layout != _LAYOUT:
+                raise ValueError(f"cache file layout {layout!r}, expected {_LAYOUT!r}")
+            rename = _renamer(saved_module, saved_prefix, self._module_name, self._prefix)
+            return _Unpickler(inner, rename).load(), rename
+
         def _load_index(self):
             try:
-                return super()._load_index()
-            except Exception:      # corrupt or foreign: recompile, and rewrite on save
+                with open(self._index_path, "rb") as f:
+                    version = pickle.load(f)
+                    data = f.read()
+                if version != self._version:
+                    return {}
+                (stamp, overloads), _ = self._undump(data)
+            except Exception:      # missing, corrupt or foreign: compile, rewrite on save
                 return {}
-
-        def _save_data(self, name, data):
-            wrapped = (_LAYOUT, self._module_name, self._prefix, self._dump(data))
-            super()._save_data(name, wrapped)
+            return overloads if stamp == self._source_stamp else {}
 
         def _load_data(self, name):
-            layout, saved_module, saved_prefix, payload = super()._load_data(name)
-            if layout != _LAYOUT:
-                raise ValueError(f"cache data layout {layout!r}, expected {_LAYOUT!r}")
-            rename = _renamer(saved_module, saved_prefix, self._module_name, self._prefix)
-            data = _Unpickler(payload, rename).load()
+            with open(self._data_path(name), "rb") as f:
+                data, rename = self._undump(f.read())
             fndesc = data[1]
             if getattr(fndesc, "modname", None) is not None:
                 fndesc.modname = rename(fndesc.modname)
