@@ -1,7 +1,8 @@
 """Trials per communication step of the implicit interface solve (issue 13, item 3).
 
-    python benchmarks/trials.py [--stop 0.6] [--repeat 1] [--variants old,new]
+    python benchmarks/trials.py [--stop 0.6] [--repeat 1] [--variants old,default]
                                 [--cases y32_defect_2.1mm,y32_defect_4.6mm]
+                                [--fmu-dir DIR] [--json out.json] [--reference-only]
 
 Runs the first ``--stop`` s of the default scenario (``scenarios/y32_defect_2.1mm.toml``,
 the Y32 bogie on the elastic track over the 2.1 mm defect at 66.22 m/s, on the tread) and
@@ -17,7 +18,8 @@ prints per case and variant:
 - the peak guiding force of the leading wheelset at the communication points [kN] and its
   difference to the monolithic reference (``railcosim.analysis.monolithic``, DOP853 at
   rtol 1e-8, sampled at the same points; computed once per case and stop time and kept in
-  ``--out``);
+  ``--out``), and the largest difference of the leading wheelset's lateral displacement
+  to the reference's, relative to the reference's largest value;
 - the CPU time of the run [s] (``time.process_time``, median of ``--repeat``, variants
   run alternately).
 """
@@ -44,37 +46,39 @@ from railcosim.master.run import load_system
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ("y32_defect_2.1mm", "y32_defect_4.6mm")
 GUIDING = ["bogie.axle1.left.guiding_force", "bogie.axle1.right.guiding_force"]
+LATERAL = "bogie.axle1.wheelset.lateral"
 
-#: ImplicitInterface keyword arguments of each variant; "old": the solve before issue 13's
-#: item 3 (linear predictor, every column by finite differences, rebuilt on every stall)
+#: ImplicitInterface keyword arguments of the solve before issue 13's item 3: linear
+#: predictor, every column by finite differences, a rebuild on every stall, Broyden unscaled
+OLD = {"predictor_order": 1, "skip_exogenous": False, "broyden_first": False,
+       "scaled_broyden": False, "criterion": "residual"}
+#: the variants, each one change more than the one before it up to the default
 VARIANTS = {
-    "old": {"predictor_order": 1, "skip_exogenous": False, "broyden_first": False,
-            "criterion": "residual"},
-    "default": {},
-    "quad": {"predictor_order": 2},
-    "quad+skip": {"predictor_order": 2, "skip_exogenous": True},
-    "quad+skip+broyden": {"predictor_order": 2, "skip_exogenous": True,
-                          "broyden_first": True},
-    "quad+skip+corr": {"predictor_order": 2, "skip_exogenous": True,
-                       "criterion": "correction"},
-    "quad+skip+broyden+corr": {"predictor_order": 2, "skip_exogenous": True,
-                               "broyden_first": True, "criterion": "correction"},
-    "q+s+b+c rtol1e-5": {"predictor_order": 2, "skip_exogenous": True,
-                         "broyden_first": True, "criterion": "correction", "rtol": 1e-5},
-    "q+s+sb": {"predictor_order": 2, "skip_exogenous": True, "scaled_broyden": True},
-    "q+s+b+sb": {"predictor_order": 2, "skip_exogenous": True, "broyden_first": True,
-                 "scaled_broyden": True},
-    "q+s+b+sb rtol1e-5": {"predictor_order": 2, "skip_exogenous": True,
-                          "broyden_first": True, "scaled_broyden": True, "rtol": 1e-5},
-    "q+s+b rtol1e-5": {"predictor_order": 2, "skip_exogenous": True,
-                       "broyden_first": True, "rtol": 1e-5},
+    "old": OLD,
+    "quadratic": {**OLD, "predictor_order": 2},
+    "+skip": {**OLD, "predictor_order": 2, "skip_exogenous": True},
+    "+scaled broyden": {**OLD, "predictor_order": 2, "skip_exogenous": True,
+                        "scaled_broyden": True},
+    "default": {},                              # + broyden_first
+    "default cubic": {"predictor_order": 3},
+    "default correction": {"criterion": "correction"},
+    "default rtol 1e-5": {"rtol": 1e-5},
+    "default rtol 1e-4": {"rtol": 1e-4},
 }
+
+
+#: a folder of prebuilt FMUs to run instead of building them from the working tree
+#: (``--fmu-dir``: FMUs built from a commit while the models are being edited)
+FMU_DIR: Path | None = None
 
 
 def scenario(case: str, stop: float):
     sc = load_scenario(ROOT / "scenarios" / f"{case}.toml")
+    if FMU_DIR is not None:
+        for comp in sc.components:
+            comp.fmu = str(FMU_DIR / f"{comp.fmu}.fmu")
     sc.simulation.stop_time = stop
-    sc.output.signals = GUIDING
+    sc.output.signals = GUIDING + [LATERAL]
     sc.output.decimation = 1
     return sc
 
@@ -84,22 +88,25 @@ def peak(results: Results) -> float:
     return float(np.max(np.maximum(results[GUIDING[0]], results[GUIDING[1]])))
 
 
-def reference_peak(case: str, stop: float, out: Path) -> float:
-    """The monolithic reference's peak guiding force [N], cached in ``out``."""
-    cache = out / "reference.json"
-    known = json.loads(cache.read_text()) if cache.is_file() else {}
-    key = f"{case}@{stop:g}"
-    if key not in known:
-        run = simulate_monolithic(scenario(case, stop), out / f"mono_{case}_{stop:g}")
+def reference(case: str, stop: float, out: Path) -> Results:
+    """The monolithic reference's results, computed once into ``out``."""
+    folder = out / f"mono_{case}_{stop:g}"
+    if not (folder / "results.csv").is_file():
+        run = simulate_monolithic(scenario(case, stop), folder)
         if not run.completed:
             raise RuntimeError(f"monolithic {case}: {run.error or run.stop_reason}")
-        known[key] = peak(run.results)
-        out.mkdir(parents=True, exist_ok=True)
-        cache.write_text(json.dumps(known, indent=1))
-    return known[key]
+    return Results.from_csv(folder / "results.csv")
 
 
-def run_variant(case: str, stop: float, options: dict, out: Path) -> dict:
+def lateral_error(results: Results, ref: Results) -> float:
+    """Largest difference of the leading wheelset's lateral displacement to the
+    reference's, relative to the reference's largest value [1] (as in docs/coupling.md)."""
+    y_ref = np.interp(results.time, ref.time, ref[LATERAL])
+    return float(np.max(np.abs(results[LATERAL] - y_ref)) / np.max(np.abs(ref[LATERAL])))
+
+
+def run_variant(case: str, stop: float, options: dict, out: Path,
+                ref: Results | None = None) -> dict:
     """One co-simulation with ``ImplicitInterface(**options)``; its counts and peak."""
     sc = scenario(case, stop)
     settings = sc.simulation
@@ -125,7 +132,8 @@ def run_variant(case: str, stop: float, options: dict, out: Path) -> dict:
             "predictor_error_median": float(np.median(errors)),
             "predictor_error_p90": float(np.percentile(errors, 90)),
             "predictor_within_tol": float(np.mean(errors <= 1.0)),
-            "peak_N": peak(Results.from_csv(recording.path))}
+            "peak_N": peak(res := Results.from_csv(recording.path)),
+            "lateral_error": lateral_error(res, ref) if ref is not None else float("nan")}
 
 
 def main() -> None:
@@ -137,24 +145,34 @@ def main() -> None:
     parser.add_argument("--cases", default=",".join(CASES))
     parser.add_argument("--out", type=Path, default=ROOT / "results" / "trials")
     parser.add_argument("--json", type=Path, help="write the table here")
+    parser.add_argument("--fmu-dir", type=Path,
+                        help="run the FMUs of this folder (e.g. built from another commit)")
+    parser.add_argument("--reference-only", action="store_true",
+                        help="only compute (or show) the monolithic references")
     args = parser.parse_args()
+    global FMU_DIR
+    FMU_DIR = args.fmu_dir
     variants = args.variants.split(",")
     for v in variants:
         if v not in VARIANTS:
             parser.error(f"--variants: '{v}' is not one of {', '.join(VARIANTS)}")
     table = []
     for case in args.cases.split(","):
-        ref = reference_peak(case, args.stop, args.out)
+        ref_results = reference(case, args.stop, args.out)
+        ref = peak(ref_results)
+        if args.reference_only:
+            print(f"{case}: monolithic peak guiding force {ref / 1e3:.3f} kN")
+            continue
         runs: dict[str, list[dict]] = {v: [] for v in variants}
         for _ in range(args.repeat):               # variants alternately (a noisy machine)
             for v in variants:
                 runs[v].append(run_variant(case, args.stop, VARIANTS[v],
-                                           args.out / f"{case}_{v}"))
+                                           args.out / f"{case}_{v}", ref_results))
         print(f"\n{case}, 0-{args.stop:g} s; monolithic peak guiding force "
               f"{ref / 1e3:.3f} kN")
         print(f"{'variant':<18} {'trials/step':>11} {'median':>6} {'jac builds':>10} "
               f"{'jac trials':>10} {'pred err med':>12} {'p90':>8} {'<=1 tol':>7} "
-              f"{'peak [kN]':>9} {'vs mono':>8} {'CPU [s]':>7}  histogram (trials: steps)")
+              f"{'peak [kN]':>9} {'vs mono':>8} {'lat err':>8} {'CPU [s]':>7}  histogram (trials: steps)")
         for v in variants:
             r = dict(runs[v][-1])
             r["cpu_s"] = statistics.median(x["cpu_s"] for x in runs[v])
@@ -164,7 +182,8 @@ def main() -> None:
                   f"{r['jacobian_builds']:10d} {r['jacobian_trials']:10d} "
                   f"{r['predictor_error_median']:12.3g} {r['predictor_error_p90']:8.3g} "
                   f"{100 * r['predictor_within_tol']:6.1f}% {r['peak_N'] / 1e3:9.3f} "
-                  f"{r['peak_vs_monolithic_percent']:+7.3f}% {r['cpu_s']:7.2f}  {hist}")
+                  f"{r['peak_vs_monolithic_percent']:+7.3f}% {r['lateral_error']:8.2e} "
+                  f"{r['cpu_s']:7.2f}  {hist}")
             table.append({"case": case, "variant": v, "options": VARIANTS[v],
                           "stop_s": args.stop, "reference_peak_N": ref, **r})
     if args.json:

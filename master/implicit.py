@@ -50,9 +50,9 @@ class ImplicitInterface:
 
     def __init__(self, exchange: Exchange, order: list[str], system: System,
                  rtol: float = 1e-6, max_iterations: int = 8, max_halvings: int = 4,
-                 predictor_order: int = 1, skip_exogenous: bool = False,
-                 broyden_first: bool = False, criterion: str = "residual",
-                 scaled_broyden: bool = False):
+                 predictor_order: int = 2, skip_exogenous: bool = True,
+                 broyden_first: bool = True, criterion: str = "residual",
+                 scaled_broyden: bool = True):
         if predictor_order not in (0, 1, 2, 3):
             raise CosimError(f"implicit: predictor_order = {predictor_order!r} must be 0, 1, "
                              "2 or 3 (degree of the extrapolation of the lagged inputs)")
@@ -165,6 +165,9 @@ class ImplicitInterface:
         w = predicted = self._predict(t + h)
         r = self._trial(states, t, h, w, restore=False)
         at_w = True
+        watch = self.skip_exogenous and bool(self.exogenous.any())
+        if watch:                      # the exogenous sources' values of this step
+            fixed = self.exchange.values[self._src[self.exogenous]].copy()
         if self.jacobian is None or self._jacobian_step != h:
             self._build_jacobian(states, t, h, w, r)
             at_w = False
@@ -189,9 +192,15 @@ class ImplicitInterface:
             w_new = w + dw
             r_new = self._trial(states, t, h, w_new)
             at_w = True
+            if watch:
+                self._unmark_changed(fixed)
+                watch = bool(self.exogenous.any())
+                if watch:
+                    fixed = self.exchange.values[self._src[self.exogenous]].copy()
             tol_new = self._tol(w_new)
             if _within(r_new, tol_new):
                 self._broyden(dw, r_new - r)
+                self._trusted = True
                 w, r, tol = w_new, r_new, tol_new
                 converged = True
                 break
@@ -291,6 +300,13 @@ class ImplicitInterface:
         self._jacobian_step = h
         self.jacobian_builds += 1
         self._trusted = True
+
+    def _unmark_changed(self, fixed: np.ndarray) -> None:
+        """Mark endogenous again the exogenous lagged inputs whose sources' values differ
+        from ``fixed`` (their values at the first trial of this step): an iterate changed
+        them (a contact that was open in the first build, say)."""
+        exo = np.flatnonzero(self.exogenous)
+        self.exogenous[exo[self.exchange.values[self._src[exo]] != fixed]] = False
 
     def _broyden(self, dw: np.ndarray, dr: np.ndarray) -> None:
         """Broyden's rank-one update J += (dr - J dw) v^T / (v^T dw), in place (the same

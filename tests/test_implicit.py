@@ -128,7 +128,7 @@ class _Ball(_Stub):
     at the start to the one set), height x [m] (vr 1) and velocity v [m/s] (vr 2) out."""
 
     def __init__(self, mass: float, gravity: float, x0: float):
-        super().__init__(3)
+        super().__init__(4)                              # vr 3: an input it ignores
         self.m, self.g = mass, gravity
         self.x, self.v, self.f0 = x0, 0.0, None
         self.steps: list[tuple[float, float]] = []       # every doStep (t, h), trials too
@@ -143,7 +143,7 @@ class _Ball(_Stub):
         self.f0 = f1
 
     def refresh(self):
-        self.values[1:] = self.x, self.v
+        self.values[1:3] = self.x, self.v
 
     def state(self):
         return self.x, self.v, self.f0
@@ -153,18 +153,26 @@ class _Ball(_Stub):
 
 
 class _Floor(_Stub):
-    """Contact force [N] (vr 1) of the height x [m] (vr 0): ``law(-x)`` for x < 0, else 0."""
+    """Contact force [N] (vr 1) of the height x [m] (vr 0): ``law(-x)`` for x < 0, else 0;
+    and ``level(t)`` [m] (vr 2), a function of time alone (a track's design geometry)."""
 
-    def __init__(self, law):
-        super().__init__(2)
-        self.law = law
+    def __init__(self, law, level=None):
+        super().__init__(3)
+        self.law, self.level, self.t = law, level, 0.0
 
     def do_step(self, t, h):
-        pass
+        self.t = t + h
 
     def refresh(self):
         x = self.values[0]
         self.values[1] = self.law(-x) if x < 0 else 0.0
+        self.values[2] = self.level(self.t) if self.level is not None else 0.0
+
+    def state(self):
+        return self.t
+
+    def restore(self, state):
+        self.t = state
 
 
 BALL_MASS, GRAVITY, DROP = 1000.0, 10.0, 0.0437      # [kg], [m/s^2], [m]: 0.93 m/s at impact
@@ -175,17 +183,21 @@ def hertz(depth):
     return HERTZ * depth ** 1.5
 
 
-def ball_on_floor(law, step: float, n_steps: int, x0: float = DROP, **solver):
+def ball_on_floor(law, step: float, n_steps: int, x0: float = DROP, level=None, **solver):
     """Drop the ball from ``x0`` [m] on the floor with the implicit solve (ball first: the
-    floor's force is the lagged input); heights [m] at the communication points and the
-    solver."""
+    floor's force is the lagged input, and its ``level(t)`` [m] too when given); heights
+    [m] at the communication points and the solver."""
+    connections = [Connection("ball", "x", "floor", "x"),
+                   Connection("floor", "force", "ball", "force")]
+    if level is not None:
+        connections.append(Connection("floor", "level", "ball", "level"))
     system = System({"ball": _Description([("force", "input", "N"), ("x", "output", "m"),
-                                           ("v", "output", "m/s")]),
-                     "floor": _Description([("x", "input", "m"), ("force", "output", "N")])},
-                    connections=[Connection("ball", "x", "floor", "x"),
-                                 Connection("floor", "force", "ball", "force")])
+                                           ("v", "output", "m/s"), ("level", "input", "m")]),
+                     "floor": _Description([("x", "input", "m"), ("force", "output", "N"),
+                                            ("level", "output", "m")])},
+                    connections=connections)
     exchange = Exchange(system, {"ball": _Ball(BALL_MASS, GRAVITY, x0),
-                                 "floor": _Floor(law)})
+                                 "floor": _Floor(law, level)})
     exchange.read_all()
     exchange.write_all()
     solver = ImplicitInterface(exchange, ["ball", "floor"], system, **solver)
@@ -210,15 +222,19 @@ def test_step_halving_where_newton_fails_keeps_the_answer():
     """One Newton iteration a step is too few at H = 1 ms through the Hertzian impact: the
     solve halves those steps, and the run is bit for bit the run that takes the same
     substeps directly with a converging Newton (the rollback restores every state), and
-    follows the impact's reference solution."""
+    follows the impact's reference solution.  Both rebuild the whole Jacobian on every
+    stall (``broyden_first=False``, ``skip_exogenous=False``), so that it depends on the
+    iterate alone, not on what the failed attempts that only the halving run makes saw
+    (their rank-one updates, the force they found to change)."""
     h, n = 1e-3, 200                                 # [s]: one bounce
-    heights, solver = ball_on_floor(hertz, h, n, max_iterations=1)
+    rebuild = dict(broyden_first=False, skip_exogenous=False)
+    heights, solver = ball_on_floor(hertz, h, n, max_iterations=1, **rebuild)
     stats = solver.stats()
     accepted = accepted_steps(solver.exchange.components["ball"].steps)
     assert stats["halvings"] > 0 and stats["steps"] == n
     assert len(accepted) == n + stats["halvings"]   # each halving: two halves for one step
     # the same substeps taken directly with the default Newton: no halving, same answer
-    _, direct = ball_on_floor(hertz, h, 0)
+    _, direct = ball_on_floor(hertz, h, 0, **rebuild)
     for t, dt in accepted:
         direct.step(t, dt)
     assert direct.stats()["halvings"] == 0
@@ -280,3 +296,69 @@ def test_no_lagged_connection_is_refused_with_the_reason(fmu_dir, run_dir):
     sc.connections = sc.connections[:2]
     run = simulate(sc, run_dir)
     assert not run.completed and "no connection goes back" in run.error
+
+
+# -- fewer trials per step (issue 13, item 3) -------------------------------------------------
+def test_the_quadratic_predictor_takes_a_quadratic_interface_in_one_trial_a_step():
+    """The floor's level, a quadratic of time alone (0.01 + 10 t^2 m; the ball in the air,
+    so the force stays 0): from the fourth step on (three accepted values to extrapolate)
+    the quadratic predictor hits it to round-off, one trial a step, where the linear one
+    misses it by 20 H^2 = 2e-5 m, hundreds of tolerances, and takes two; both accept the
+    same level to the tolerance.  The first step: the predictor, one finite difference
+    per lagged input, the Newton step."""
+    level = lambda t: 0.01 + 10.0 * t * t                # [m] of t [s]
+    trials, accepted = {}, {}
+    for order in (1, 2):
+        _, solver = ball_on_floor(lambda depth: 0.0, 1e-3, 40, x0=1.0, level=level,
+                                  predictor_order=order)
+        trials[order] = solver.step_trials
+        ex = solver.exchange
+        accepted[order] = ex.values[ex.index("floor", "level")]
+    assert trials[2][0] == 1 + 2 + 1
+    assert trials[2][3:] == [1] * 37, trials[2]
+    assert trials[1][3:] == [2] * 37, trials[1]
+    assert accepted[1] == pytest.approx(level(0.04), rel=1e-6)
+    assert accepted[2] == pytest.approx(level(0.04), rel=1e-6)
+
+
+def test_columns_of_inputs_no_iterate_changes_are_skipped_after_the_first_build():
+    """The floor's level, a function of time alone, is found exogenous by the first
+    finite-difference build (so is the force, the ball still in the air, until an iterate
+    changes it at the impact); the later builds (one Newton iteration a step: the halved
+    steps of the impact rebuild the Jacobian) perturb the force alone, and the bounce is
+    the same to 1e-9 m."""
+    level = lambda t: 1e-3 * np.sin(50 * t)              # [m]
+    heights, solver = ball_on_floor(hertz, 1e-3, 200, level=level, skip_exogenous=True,
+                                    max_iterations=1)
+    stats = solver.stats()
+    assert list(solver.exogenous) == [False, True]
+    assert stats["jacobian_builds"] >= 2
+    assert stats["jacobian_trials"] == 2 + (stats["jacobian_builds"] - 1)
+    reference, full = ball_on_floor(hertz, 1e-3, 200, level=level, skip_exogenous=False,
+                                    max_iterations=1)
+    assert full.stats()["jacobian_trials"] == 2 * full.stats()["jacobian_builds"]
+    assert np.max(np.abs(heights - reference)) < 1e-9
+
+
+def test_the_default_solve_gives_the_old_solves_bounce():
+    """The Hertzian bounce with the old solve (linear predictor, every column by finite
+    differences, a rebuild on every stall, Broyden's update unscaled) and the default
+    (quadratic predictor, exogenous columns skipped, a scaled rank-one update before a
+    rebuild): the same heights to 1e-7 of the drop height (measured 1.3e-9), no more
+    Jacobian builds.  The trials they save are measured on the bogie and the track by
+    ``benchmarks/trials.py``; this single contact needs 1.16 a step with either."""
+    old = dict(predictor_order=1, skip_exogenous=False, broyden_first=False,
+               scaled_broyden=False)
+    h_old, s_old = ball_on_floor(hertz, 1e-3, 200, **old)
+    h_new, s_new = ball_on_floor(hertz, 1e-3, 200)
+    assert s_new.stats()["jacobian_builds"] <= s_old.stats()["jacobian_builds"]
+    assert s_new.stats()["halvings"] == s_old.stats()["halvings"] == 0
+    assert np.max(np.abs(h_new - h_old)) < 1e-7 * DROP
+
+
+@pytest.mark.parametrize("option, value", [("predictor_order", 4),
+                                           ("criterion", "step")])
+def test_a_bad_option_is_refused_naming_it(option, value):
+    with pytest.raises(CosimError) as err:
+        ball_on_floor(hertz, 1e-3, 1, **{option: value})
+    assert option in str(err.value) and repr(value) in str(err.value)
