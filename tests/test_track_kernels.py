@@ -19,6 +19,7 @@ zero throughout (an axle slot not in use, a perfect track) must be exactly zero.
 from __future__ import annotations
 
 import importlib.util
+import json
 import os
 import subprocess
 import sys
@@ -123,3 +124,50 @@ def test_compiled_and_interpreted_kernels_agree(tmp_path):
     assert set(interpreted.files) == set(compiled)
     for key in sorted(compiled):
         assert_close(compiled[key], interpreted[key], 1e-12, key)
+
+
+_COUNT_CALLS = """
+import json
+import numpy as np
+from railcosim.fmus.track import elastic, kernels, rigid
+counts = {}
+def counted(module, name):
+    fn = getattr(module, name)
+    def wrapper(*args):
+        counts[name] = counts.get(name, 0) + 1
+        return fn(*args)
+    setattr(module, name, wrapper)
+for name in ("irregularity_into", "design_into", "track_outputs", "elastic_accelerations"):
+    counted(kernels, name)
+for module, name in ((elastic, "elastic_derivatives"), (elastic, "elastic_outputs"),
+                     (rigid, "track_outputs")):
+    counted(module, name)
+params = {"irregularity.kind": "defect", "design.segments": "arc 50 radius=900"}
+track = elastic.ElasticTrackModel(dict(params, n_axles=4))
+x, u = np.full(track.n_states, 1e-4), np.full(len(track.input_specs), 20.0)
+result = {}
+for label, call in (("elastic.derivatives", lambda: track.derivatives(0.0, x, u)),
+                    ("elastic.outputs", lambda: track.outputs(0.0, x, u)),
+                    ("rigid.outputs", lambda: rigid.RigidTrackModel(params).outputs(0.0, x, u))):
+    counts.clear()
+    call()
+    result[label] = dict(counts)
+print(json.dumps(result))
+"""
+
+
+def test_one_kernel_call_and_one_irregularity_pass_per_model_call():
+    """Interpreted, where the kernels' calls of one another can be counted: derivatives
+    and outputs are one call of the kernels each, the outputs evaluate the irregularity in
+    one pass (the axles and +/- 5 mm around them) and the design once."""
+    env = dict(os.environ, RAILCOSIM_NUMBA="0")
+    r = subprocess.run([sys.executable, "-c", _COUNT_CALLS], env=env, check=True,
+                       capture_output=True, text=True, timeout=300)
+    counts = json.loads(r.stdout.strip().splitlines()[-1])
+    assert counts["elastic.derivatives"] == {"elastic_derivatives": 1,
+                                             "elastic_accelerations": 1}
+    assert counts["elastic.outputs"] == {"elastic_outputs": 1, "elastic_accelerations": 1,
+                                         "track_outputs": 1, "irregularity_into": 1,
+                                         "design_into": 1}
+    assert counts["rigid.outputs"] == {"track_outputs": 1, "irregularity_into": 1,
+                                       "design_into": 1}
