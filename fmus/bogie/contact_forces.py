@@ -76,7 +76,7 @@ from ..common.contact import (HERTZ_TABLE, KALKER_TABLE, ConicalFlangedProfile,
 from ..common.criteria import nadal_limit
 from ..common.creep import KALKER_SATURATIONS, LAW_CODES, PolachParameters, canonical_law
 from .kernels import (CI_FIELDS, CR_FIELDS, DIAG_ROWS, N_RAIL_ROWS, N_WHEEL_ROWS,
-                      PROFILE_CODES, contact_wheels, pack)
+                      PROFILE_CODES, RESULT_ROWS, contact_evaluate, contact_wheels, pack)
 
 #: Rows of the ``wheels`` array of :meth:`WheelRailContact.evaluate`: the wheelset's
 #: coordinates and rates at each wheel, then the wheel's spin rate perturbation beta'.
@@ -111,6 +111,9 @@ class ContactResult:
     y_over_q_mean: np.ndarray | None = None
     nadal_ratio_mean: np.ndarray | None = None
     derailed: bool = False
+    #: the (len(kernels.RESULT_ROWS), n_wheels) array of ``contact_evaluate`` whose rows the
+    #: per-wheel fields above are (views)
+    rows: np.ndarray | None = None
 
 
 class WheelRailContact:
@@ -268,23 +271,20 @@ class WheelRailContact:
 
     def evaluate(self, wheels: np.ndarray, rails: np.ndarray, speed: float,
                  curvature: np.ndarray | None = None, mu: float | None = None) -> ContactResult:
-        """Forces and diagnostics of every wheel (arguments as for :meth:`wheel_loads`)."""
-        self._run(wheels, rails, speed, curvature, mu)
-        return self.result(self._forces, self._spin_torque, self._diag)
-
-    def result(self, forces: np.ndarray, spin_torque: np.ndarray,
-               diag: np.ndarray) -> ContactResult:
-        """The ContactResult of the kernel's (5, n_wheels) ``forces``, ``spin_torque`` and
-        ``diag`` (rows ``kernels.DIAG_ROWS``), copied."""
-        fy, fz = forces[1].copy(), forces[2].copy()
-        n_t, n_f, xi_x, xi_y, xi_sp, r_t = diag.copy()
-        guiding = -self.side * fy
-        y_over_q = guiding / np.maximum(fz, 1.0)
-        nadal_ratio = y_over_q / self.nadal
-        unloaded = bool((n_t < self.unloaded).any())
-        return ContactResult(forces.T.copy(), spin_torque.copy(), -fy, -fz, n_t, n_f,
-                             guiding, fz, y_over_q, nadal_ratio, (n_f > 0.0).astype(float),
-                             xi_x, xi_y, xi_sp, r_t, unloaded)
+        """Forces and diagnostics of every wheel (arguments as for :meth:`wheel_loads`): one
+        call of ``kernels.contact_evaluate``, whose rows the result's fields are."""
+        n = self.side.size
+        out = np.empty((len(RESULT_ROWS), n))
+        k = np.zeros(n) if curvature is None else np.asarray(curvature, dtype=float)
+        unloaded = contact_evaluate(np.ascontiguousarray(wheels, dtype=float),
+                                    np.ascontiguousarray(rails, dtype=float), float(speed), k,
+                                    self.mu if mu is None else float(mu),
+                                    *self.kernel_arguments, self.nadal, self.unloaded, out)
+        (_, _, _, _, _, spin_torque, rail_lateral, rail_vertical, n_t, n_f, guiding,
+         load, y_over_q, nadal_ratio, flange_contact, xi_x, xi_y, xi_sp, r_t) = out
+        return ContactResult(out[:5].T, spin_torque, rail_lateral, rail_vertical, n_t, n_f,
+                             guiding, load, y_over_q, nadal_ratio, flange_contact, xi_x, xi_y,
+                             xi_sp, r_t, bool(unloaded), rows=out)
 
     def y_over_q(self, forces: np.ndarray) -> np.ndarray:
         """Y/Q of every wheel from its (5, n_wheels) generalised forces (``wheel_loads``)."""

@@ -445,3 +445,70 @@ def bogie_derivatives(mi, mr, ci, cr, tables, work, x, u):
     ``derivatives_kernel`` (for a compiled integrator): the rates do not depend on the time
     (it only moves the position a bogie running alone leaves in ``work``, taken at t = 0)."""
     return bogie_rates(0.0, x, u, mi, mr, ci, cr, tables, work)
+
+
+#: Rows of :func:`contact_evaluate`'s result per wheel: the five generalised forces on the
+#: wheelset, the spin torque, then the fields of ``contact_forces.ContactResult`` after them.
+RESULT_ROWS = ("force_x", "force_y", "force_z", "moment_roll", "moment_yaw", "spin_torque",
+               "rail_force_lateral", "rail_force_vertical", "tread_normal", "flange_normal",
+               "guiding", "vertical_load", "y_over_q", "nadal_ratio", "flange_contact",
+               "xi_x", "xi_y", "xi_sp", "rolling_radius")
+
+
+@kernel
+def contact_evaluate(wheels, rails, speed, curvature, mu, ci, cr, tables, nadal, unloaded,
+                     out):
+    """:func:`contact_wheels` and the diagnostics of every wheel into ``out``
+    (len(RESULT_ROWS), n_wheels): the rail forces (the opposite of the wheel's), the guiding
+    force Y = -s F_y (outwards), the vertical load Q, Y / max(Q, 1 N), Y/Q over the Nadal
+    limit ``nadal``, the flange contact flag (``contact_forces.WheelRailContact.evaluate``).
+    Returns True when a tread normal force is below ``unloaded`` [N] (a wheel unloaded)."""
+    nwh = out.shape[1]
+    forces = out[0:5]
+    diag = np.empty((len(DIAG_ROWS), nwh))
+    contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, tables, forces, out[5], diag)
+    side = cr[N_CR:N_CR + nwh]
+    any_unloaded = False
+    for w in range(nwh):
+        if diag[0, w] < unloaded:
+            any_unloaded = True
+        fy, fz = out[1, w], out[2, w]
+        out[6, w] = -fy
+        out[7, w] = -fz
+        out[8, w] = diag[0, w]
+        out[9, w] = diag[1, w]
+        guiding = -side[w] * fy
+        out[10, w] = guiding
+        out[11, w] = fz
+        y_over_q = guiding / max(fz, 1.0)
+        out[12, w] = y_over_q
+        out[13, w] = y_over_q / nadal
+        out[14, w] = 1.0 if diag[1, w] > 0.0 else 0.0
+        for r in range(4):
+            out[15 + r, w] = diag[2 + r, w]
+    return any_unloaded
+
+
+@kernel
+def traction_rows(x, n_q, spin_index, x_index, result, mu, r0, macro_creepage):
+    """Per wheelset (columns) the rows of ``interface.AXLE_TRACTION_OUTPUTS``: tractive
+    force [N] (both wheels' longitudinal force), slip velocity [m/s] (r0 times the mean spin
+    rate of the two wheels minus the wheelset's forward speed), creepage [1] (minus the
+    mean of the two treads' xi_x), adhesion used [1] (|tractive| / max(mu Q, 1 N), Q the
+    two wheels' load), macro-slip flag [1]; from the state ``x``, the positions
+    ``spin_index`` (per wheel) and ``x_index`` (per wheelset) of the spin angles and the
+    wheelsets' x among the n_q positions, and :func:`contact_evaluate`'s ``result``."""
+    nw = x_index.shape[0]
+    rows = np.empty((5, nw))
+    for i in range(nw):
+        a, b = 2 * i, 2 * i + 1
+        tractive = result[0, a] + result[0, b]
+        spin_rate = (x[n_q + spin_index[a]] + x[n_q + spin_index[b]]) / 2.0
+        creepage = -((result[15, a] + result[15, b]) / 2.0)
+        load = result[11, a] + result[11, b]
+        rows[0, i] = tractive
+        rows[1, i] = r0 * spin_rate - x[n_q + x_index[i]]
+        rows[2, i] = creepage
+        rows[3, i] = abs(tractive) / max(mu * load, 1.0)
+        rows[4, i] = 1.0 if abs(creepage) > macro_creepage else 0.0
+    return rows

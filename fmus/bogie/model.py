@@ -64,7 +64,7 @@ from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
 from .interface import RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
 from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, bogie_derivatives, bogie_rates,
-                      friction, model_layout, motion, pack, work_size)
+                      friction, model_layout, motion, pack, traction_rows, work_size)
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
 from .suspension import FRAME_DOF, WHEELSET_DOF, primary_matrices
 
@@ -134,6 +134,7 @@ class BogieModel(Model):
         ws = N_FRAME + N_WS * np.arange(nw)
         self._ws_lat, self._ws_roll = ws + WHEELSET_DOF.index("y"), ws + WHEELSET_DOF.index("roll")
         self._ws_yaw = ws + WHEELSET_DOF.index("yaw")
+        self._ws_x = ws + WHEELSET_DOF.index("x")
         carried = nw * (self.contact.axle_load / GRAVITY - p["wheelset.mass"])
         self._frame_lateral_mass = p["frame.mass"] + p["static.carried_lateral_share"] * max(
             carried - p["frame.mass"], 0.0)
@@ -609,19 +610,11 @@ class BogieModel(Model):
 
     def _traction(self, x: np.ndarray, wheel, mu: float) -> np.ndarray:
         """Rows of ``AXLE_TRACTION_OUTPUTS`` per wheelset: tractive force [N], slip velocity
-        [m/s], creepage [1], adhesion used [1], macro-slip flag [1]."""
-        nw = self.n_wheelsets
-        pairs = (nw, 2)
-        tractive = wheel.wheelset_forces[:, 0].reshape(pairs).sum(axis=1)
-        v = x[self.n_q:2 * self.n_q]
-        spin_rate = v[self._ispin].reshape(pairs).mean(axis=1)
-        ws_vx = v[N_FRAME + N_WS * np.arange(nw) + WHEELSET_DOF.index("x")]
-        slip = self.contact.r0 * spin_rate - ws_vx
-        creepage = -wheel.xi_x.reshape(pairs).mean(axis=1)
-        load = wheel.vertical_load.reshape(pairs).sum(axis=1)
-        used = np.abs(tractive) / np.maximum(mu * load, 1.0)
-        macro = (np.abs(creepage) > self.p["slip.macro_creepage"]).astype(float)
-        return np.array((tractive, slip, creepage, used, macro))
+        [m/s], creepage [1], adhesion used [1], macro-slip flag [1] (``kernels.traction_rows``
+        on the rows of the contact result ``wheel``)."""
+        return traction_rows(np.asarray(x, dtype=float), self.n_q, self._ispin, self._ws_x,
+                             wheel.rows, float(mu), self.contact.r0,
+                             self.p["slip.macro_creepage"])
 
 
 class Y32BogieModel(BogieModel):
