@@ -265,7 +265,9 @@ def test_serialised_state_round_trips_through_the_layer(fmu_paths, unzipped):
 def _drive(host: Host) -> list:
     """A scripted exchange with the bogie: sets of its inputs (a changing lateral force,
     a state saved and restored, a NaN refused), gets of outputs, inputs, both mixed and
-    with repeats, and of a diagnostics local (always the general path); every answer."""
+    with repeats, and of a diagnostics local (always the general path); every answer.
+    Each set of references comes more than once (the fast access serves it from the
+    second time on), the NaN in the set of all inputs."""
     names = [v.name for v in host.md.modelVariables]
     inputs = [host.vr(n) for n in names if host.vars[n].causality == "input"]
     outputs = [host.vr(n) for n in names if host.vars[n].causality == "output"]
@@ -286,8 +288,8 @@ def _drive(host: Host) -> list:
         host.fmu.doStep(k * 5e-4, 5e-4)
         answers += [host.fmu.getReal(outputs), host.fmu.getReal(mixed),
                     host.fmu.getReal(outputs[::-1] + [calls])[:-1]]
-    with pytest.raises(FMICallException):
-        host.fmu.setReal(inputs[:2], [0.5, math.nan])    # refused whole: nothing set
+    with pytest.raises(FMICallException):                # refused whole: nothing set
+        host.fmu.setReal(inputs, [0.5, math.nan] + base[2:])
     answers.append(host.fmu.getReal(inputs))
     host.fmu.setFMUstate(state)
     host.fmu.freeFMUstate(state)

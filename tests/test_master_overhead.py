@@ -143,3 +143,19 @@ def test_direct_calls_fail_like_fmpy_calls_naming_the_input(fmu_dir):
         assert "input 'x_other' = nan is not finite" in str(err.value)
     finally:
         comp.close()
+
+
+def test_the_fast_real_access_changes_no_result(fmu_dir, tmp_path, monkeypatch):
+    """The implicit solve on the stiff loop, every output recorded: the fast Real get and
+    set of the FMI export layer (fmus/common/fmi_access.py) and pythonfmu's general path
+    (RAILCOSIM_FMI_FAST=0) give the same results.csv, byte for byte."""
+    sc = two_masses("implicit", 0.01, 0.2)
+    texts = []
+    for fast in ("1", "0"):
+        monkeypatch.setenv("RAILCOSIM_FMI_FAST", fast)
+        out = tmp_path / f"fast{fast}"
+        out.mkdir()
+        simulate(sc, out, fmu_dir=fmu_dir)
+        texts.append((out / "results.csv").read_bytes())
+    assert texts[0] == texts[1]
+    assert len(texts[0].splitlines()) == 22           # the header and 21 rows

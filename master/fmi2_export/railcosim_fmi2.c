@@ -94,7 +94,8 @@ typedef struct {
     X(PyBytes_AsStringAndSize) X(PyFloat_FromDouble) X(PyFloat_AsDouble) \
     X(PyLong_FromLong) X(PyLong_FromUnsignedLong) X(PyBool_FromLong) X(PyList_New) X(PyList_SetItem) X(PyList_Size) X(PyList_GetItem) \
     X(PyTuple_Size) X(PyTuple_GetItem) X(PyLong_AsLong) X(PyErr_Occurred) X(PyErr_Fetch) \
-    X(PyErr_NormalizeException) X(PyErr_Clear) X(PyLong_AsVoidPtr)
+    X(PyErr_NormalizeException) X(PyErr_Clear) X(PyLong_AsVoidPtr) \
+    X(PyUnicode_InternFromString) X(PyObject_GetAttr)
 
 #define RCS_DECLARE(name) static __typeof__(&name) py_##name;
 RCS_PY_API(RCS_DECLARE)
@@ -117,6 +118,7 @@ static char g_why[1024];       /* why not, once tried */
 typedef struct {
     int slot;                   /* the kind of call (VR_GET_REAL, ...); unused: no tuple */
     unsigned long used;         /* when last used (the least recent one is replaced) */
+    unsigned long uses;         /* calls with these references since they were cached */
     fmi2ValueReference *vr;     /* a copy of the host's array */
     size_t n;
     PyObject *tuple;            /* the same as a tuple of ints */
@@ -248,9 +250,23 @@ static PyObject *invoke(PyObject *callable, int n, ...)
     return result;
 }
 
+/* obj.<name>, ``name`` a string constant of this file: its interned str is made once and
+ * kept (by the constant's address), so that the calls of every trial make no str */
 static PyObject *method(PyObject *obj, const char *name)
 {
-    return py_PyObject_GetAttrString(obj, name);
+    static struct { const char *name; PyObject *str; } names[32];
+    static size_t n_names;                 /* guarded by the GIL */
+    for (size_t i = 0; i < n_names; i++)
+        if (names[i].name == name)
+            return py_PyObject_GetAttr(obj, names[i].str);
+    if (n_names == sizeof names / sizeof *names)
+        return py_PyObject_GetAttrString(obj, name);
+    PyObject *str = py_PyUnicode_InternFromString(name);
+    if (str == NULL)
+        return NULL;
+    names[n_names].name = name;
+    names[n_names++].str = str;            /* kept: the interpreter is never finalised */
+    return py_PyObject_GetAttr(obj, str);
 }
 
 static PyObject *ref(PyObject *obj)
@@ -718,8 +734,10 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c)
  * instance and kind of call (a master asks for the same references every step: no object
  * is made then).
  *
- * Reals take a fast path where the slave offers one: the first time it sees a set of
- * references, this layer asks slave._rcs_real_access(setting, vrs) (fmus/common/
+ * Reals take a fast path where the slave offers one: the second time it sees a set of
+ * references while they are still cached (a host that cycles through more sets than the
+ * cache holds stays on the general path, cheaper than making a fast access on every
+ * call), this layer asks slave._rcs_real_access(setting, vrs) (fmus/common/
  * fmi_access.py) for (call, address, n): a Python call of no argument and the address of
  * the n doubles it fills (a get) or reads (a set), in memory the answer keeps alive.  A
  * get is then call() and a copy of the doubles; a set of finite values a copy and call().
@@ -742,6 +760,7 @@ static VrCache *vr_entry(Instance *inst, int slot, const fmi2ValueReference vr[]
         if (k->tuple != NULL && k->slot == slot && k->n == nvr
             && memcmp(k->vr, vr, nvr * sizeof *vr) == 0) {
             k->used = inst->calls;
+            k->uses++;
             return k;
         }
         if ((k->tuple ? k->used : 0) < (oldest->tuple ? oldest->used : 0))
@@ -771,6 +790,7 @@ static VrCache *vr_entry(Instance *inst, int slot, const fmi2ValueReference vr[]
     k->tuple = t;
     k->asked = 0;
     k->used = inst->calls;
+    k->uses = 1;
     return k;
 }
 
@@ -836,7 +856,7 @@ static fmi2Status get_values(Instance *inst, const char *function, Kind kind,
     VrCache *k = vr_entry(inst, VR_GET_REAL + (int)kind, vr, nvr);
     if (k == NULL)
         return fail(inst, function);
-    if (kind == KIND_REAL && !k->asked && !ask_fast(inst, k, 0))
+    if (kind == KIND_REAL && !k->asked && k->uses > 1 && !ask_fast(inst, k, 0))
         return fail(inst, function);
     if (k->fast != NULL)
         return fast_real(inst, function, k, 0, values);
@@ -901,7 +921,7 @@ static fmi2Status set_values(Instance *inst, const char *function, Kind kind,
     if (k == NULL)
         return fail(inst, function);
     if (kind == KIND_REAL) {
-        if (!k->asked && !ask_fast(inst, k, 1))
+        if (!k->asked && k->uses > 1 && !ask_fast(inst, k, 1))
             return fail(inst, function);
         int finite = 1;
         for (size_t i = 0; finite && i < nvr; i++)
