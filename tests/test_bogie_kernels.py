@@ -96,10 +96,10 @@ def test_compiled_and_interpreted_agree(tmp_path, reference, here):
     assert hasattr(bogie_kernels.bogie_rates, "signatures")
 
 
-def test_the_point_creep_law_is_the_vectorised_one():
-    """``creep_force`` (the kernels' scalar law) against ``creep_law`` (the vectorised
-    functions of the same equations) for every law, over creepages from linear to
-    saturated, zero and negative loads, and the two Polach mu0 choices."""
+def test_the_array_creep_laws_are_the_point_law_at_every_point():
+    """``creep_law``'s array function (broadcasting, any shape) against ``creep_force``
+    (the one source of the laws, called point by point) for every law, over creepages from
+    linear to saturated, zero and negative loads, and the two Polach mu0 choices."""
     rng = np.random.default_rng(7)
     n = 400
     f11, f22 = rng.uniform(1e6, 1e7, (2, n))
@@ -119,8 +119,19 @@ def test_the_point_creep_law_is_the_vectorised_one():
                 point = np.array([creep_force(code, *args, mu, speed, kappa,
                                               np.array(polach, dtype=float))
                                   for args in zip(f11, f22, f23, xi_x, xi_y, phi, normal)])
-                np.testing.assert_allclose(point[:, 0], fx, rtol=1e-13, atol=1e-300)
-                np.testing.assert_allclose(point[:, 1], fy, rtol=1e-13, atol=1e-300)
+                np.testing.assert_array_equal(point[:, 0], fx)
+                np.testing.assert_array_equal(point[:, 1], fy)
+                friction = max(mu, polach.mu0) if law == "polach" else mu   # Polach: his mu0
+                assert np.all(np.hypot(fx, fy)
+                              <= friction * np.maximum(normal, 0.0) * (1 + 1e-12))
+                # a scalar in, numpy scalars out; a (2, n) shape kept
+                one = creep_law(law, kappa, polach)(f11[20], f22[20], f23[20], xi_x[20],
+                                                    xi_y[20], phi[20], normal[20], mu, speed)
+                assert np.shape(one[0]) == () and one[0] == fx[20]
+                two = creep_law(law, kappa, polach)(f11[:8].reshape(2, 4), f22[:4], 0.0,
+                                                    xi_x[:4], xi_y[:4], phi[:4], normal[:4],
+                                                    mu, speed)
+                assert two[1].shape == (2, 4)
 
 
 def test_the_point_contact_data_are_the_vectorised_ones():

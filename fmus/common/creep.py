@@ -1,6 +1,8 @@
 """Creep forces of the wheel-rail contact: the creep laws of the papers, by name.
 
-Vectorised over wheels, numpy only (FMU hot path).  All quantities are SI.
+Each law is written once, at one contact point, as a compiled kernel (:func:`creep_force`,
+:func:`saturate`; ``kernels.kernel``) that the models' kernels call; the array functions
+below apply it at every point of broadcast arrays.  All quantities are SI.
 
 Sign convention
 ---------------
@@ -67,12 +69,44 @@ from .kernels import kernel
 from .model import ParameterError
 
 
-def _ratio(fx_lin, fy_lin, mu_n):
-    """t = |F_lin| / (mu N) [1] (0 where mu N <= 0) and the mask mu N > 0."""
-    mu_n = np.asarray(mu_n, dtype=float)
-    positive = mu_n > 0.0
-    inverse = np.divide(1.0, mu_n, out=np.zeros(mu_n.shape), where=positive)
-    return np.hypot(fx_lin, fy_lin) * inverse, positive
+@kernel
+def saturate(law, fx_lin, fy_lin, mu_n):
+    """The saturation of the Kalker resultant at ONE point: law 0 Mazilu 2009 eq. 18's form,
+    F_lin / sqrt(1 + t^2), law 1 Johnson-Vermeulen, F_lin (1 - t/3 + t^2/27) for t <= 3,
+    F_lin / t beyond, with t = |F_lin| / (mu N) (0 where mu N <= 0, where no force)."""
+    positive = 1.0 if mu_n > 0.0 else 0.0
+    t = math.hypot(fx_lin, fy_lin) * (1.0 / mu_n if mu_n > 0.0 else 0.0)
+    if law == 0:
+        scale = positive / math.sqrt(1.0 + t * t)
+    else:
+        # |F| / |F_lin| = 1 - t/3 + t^2/27 for t <= 3, 1/t beyond (both 1/3 at t = 3)
+        scale = positive * (1.0 - t / 3.0 + t * t / 27.0 if t <= 3.0 else 1.0 / max(t, 3.0))
+    return fx_lin * scale, fy_lin * scale
+
+
+@kernel
+def _saturate_all(law, fx_lin, fy_lin, mu_n, fx, fy):
+    """:func:`saturate` over flat arrays, into ``fx``, ``fy``."""
+    for i in range(fx.shape[0]):
+        fx[i], fy[i] = saturate(law, fx_lin[i], fy_lin[i], mu_n[i])
+
+
+def _flat(*values):
+    """The broadcast shape of ``values`` and each as a flat contiguous float array."""
+    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in values))
+    return arrays[0].shape, [np.ascontiguousarray(a).reshape(-1) for a in arrays]
+
+
+def _shaped(shape, *flat):
+    """The flat results in ``shape`` (numpy scalars for a scalar shape)."""
+    return tuple(f.reshape(shape)[()] if shape == () else f.reshape(shape) for f in flat)
+
+
+def _saturated(law, fx_lin, fy_lin, mu_n):
+    shape, (fx_lin, fy_lin, mu_n) = _flat(fx_lin, fy_lin, mu_n)
+    fx, fy = np.empty(fx_lin.size), np.empty(fx_lin.size)
+    _saturate_all(law, fx_lin, fy_lin, mu_n, fx, fy)
+    return _shaped(shape, fx, fy)
 
 
 def saturate_mazilu(fx_lin, fy_lin, mu_n):
@@ -88,11 +122,10 @@ def saturate_mazilu(fx_lin, fy_lin, mu_n):
     Returns
     -------
     fx, fy : ndarray
-        F_lin / sqrt(1 + (|F_lin| / (mu N))^2) [N]: linear for small creepage, |F| -> mu N.
+        F_lin / sqrt(1 + (|F_lin| / (mu N))^2) [N]: linear for small creepage, |F| -> mu N
+        (:func:`saturate` at every point).
     """
-    t, positive = _ratio(fx_lin, fy_lin, mu_n)
-    scale = positive / np.sqrt(1.0 + t * t)
-    return fx_lin * scale, fy_lin * scale
+    return _saturated(0, fx_lin, fy_lin, mu_n)
 
 
 def saturate_johnson_vermeulen(fx_lin, fy_lin, mu_n):
@@ -109,13 +142,10 @@ def saturate_johnson_vermeulen(fx_lin, fy_lin, mu_n):
     -------
     fx, fy : ndarray
         Components [N] of |F| = mu N (t - t^2/3 + t^3/27) for t = |F_lin|/(mu N) <= 3 and
-        mu N beyond, along F_lin.  The law is monotone (d|F|/dt = mu N (1 - t/3)^2).
+        mu N beyond, along F_lin (:func:`saturate` at every point).  The law is monotone
+        (d|F|/dt = mu N (1 - t/3)^2).
     """
-    t, positive = _ratio(fx_lin, fy_lin, mu_n)
-    # |F| / |F_lin| = 1 - t/3 + t^2/27 for t <= 3, 1/t beyond (both 1/3 at t = 3)
-    scale = positive * np.where(t <= 3.0, 1.0 - t / 3.0 + t * t / 27.0,
-                                1.0 / np.maximum(t, 3.0))
-    return fx_lin * scale, fy_lin * scale
+    return _saturated(1, fx_lin, fy_lin, mu_n)
 
 
 class PolachParameters(NamedTuple):
@@ -168,10 +198,8 @@ def mazilu_eq18(f11, f22, xi_x, xi_y, normal_force, mu, kappa=0.0):
     fx, fy : ndarray
         -kappa xi N / sqrt(1 + (kappa |xi| / mu)^2) per component [N].
     """
-    load = np.maximum(normal_force, 0.0)
-    kappa_n = 0.5 * (np.asarray(f11) + np.asarray(f22)) if kappa <= 0.0 else kappa * load
-    return saturate_mazilu(-np.multiply(kappa_n, xi_x), -np.multiply(kappa_n, xi_y),
-                           np.multiply(mu, load))
+    return _law_forces(2, f11, f22, 0.0, xi_x, xi_y, 0.0, normal_force, mu, 0.0, kappa,
+                       POLACH_DRY)
 
 
 def polach(f11, f22, xi_x, xi_y, normal_force, speed, parameters=POLACH_DRY, mu0=None):
@@ -199,26 +227,8 @@ def polach(f11, f22, xi_x, xi_y, normal_force, speed, parameters=POLACH_DRY, mu0
         -F xi_x / s, -F xi_y / s [N] with F of the module docstring; 0 where Q <= 0, at
         zero creepage or zero friction.
     """
-    k_a, k_s, mu_zero, ratio, decay = parameters
-    if mu_zero <= 0.0:
-        mu_zero = 0.0 if mu0 is None else mu0
-    xi_x = np.asarray(xi_x, dtype=float)
-    xi_y = np.asarray(xi_y, dtype=float)
-    s = np.hypot(xi_x, xi_y)
-    mu = np.multiply(mu_zero, (1.0 - ratio) * np.exp(-decay * s * np.abs(speed)) + ratio)
-    mu_n = mu * np.maximum(normal_force, 0.0)
-    kalker = np.hypot(np.multiply(f11, xi_x), np.multiply(f22, xi_y))   # |F_K| = f_jj s
-    positive = mu_n > 0.0
-    eps = 0.25 * np.pi * kalker * np.divide(1.0, mu_n, out=np.zeros(mu_n.shape),
-                                            where=positive)
-    # F / |F_K| = (1/2) [kA / (1 + (kA eps)^2) + arctan(kS eps) / eps]: finite at eps = 0
-    small = eps < 1e-8
-    slip = np.where(small, k_s, np.arctan(k_s * eps) / np.where(small, 1.0, eps))
-    per_kalker = positive * 0.5 * (k_a / (1.0 + (k_a * eps) ** 2) + slip)
-    # F xi / s = (F / |F_K|) f_jj xi, f_jj = |F_K| / s
-    f_jj = kalker * np.divide(1.0, s, out=np.zeros(s.shape), where=s > 0.0)
-    scale = per_kalker * f_jj
-    return -scale * xi_x, -scale * xi_y
+    return _law_forces(3, f11, f22, 0.0, xi_x, xi_y, 0.0, normal_force,
+                       0.0 if mu0 is None else mu0, speed, 0.0, parameters)
 
 
 #: Integer code of each canonical law in the compiled kernels (:func:`creep_force`).
@@ -229,48 +239,55 @@ LAW_CODES = {"kalker-eq18": 0, "kalker-johnson-vermeulen": 1, "mazilu-eq18": 2, 
 def creep_force(law, f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed, kappa,
                 polach_parameters):
     """Creep forces (fx, fy) [N] of the rail on the wheel at ONE contact point by the law of
-    code ``law`` (:data:`LAW_CODES`): the scalar form of the laws above, for the compiled
-    kernels of the models (``kernels.kernel``).  The arguments are floats, as for
+    code ``law`` (:data:`LAW_CODES`): the laws of the module docstring, written once for
+    the compiled kernels of the models (``kernels.kernel``) and for the array functions of
+    this module, which apply it at every point.  The arguments are floats, as for
     :func:`creep_law`'s function: f11, f22 [N], f23 [N.m], xi_x, xi_y [1], phi [1/m],
     normal_force [N], mu [1], speed [m/s] (Polach's slip velocity is s V), ``kappa`` the
     creepage coefficient of ``"mazilu-eq18"`` (0: from f11, f22) and
     ``polach_parameters`` the float array (kA, kS, mu0, A, B [s/m]) of
-    :class:`PolachParameters` (mu0 = 0: ``mu``).  Every operation is the one of the
-    vectorised functions, in the same order, so both give the same numbers."""
+    :class:`PolachParameters` (mu0 = 0: ``mu``)."""
     load = max(normal_force, 0.0)
     if law == 2:                                   # Mazilu 2009 eq 18, no spin
         kappa_n = 0.5 * (f11 + f22) if kappa <= 0.0 else kappa * load
-        fx_lin = -(kappa_n * xi_x)
-        fy_lin = -(kappa_n * xi_y)
-        mu_n = mu * load
-        law = 0
-    elif law == 3:                                 # Polach 2005
+        return saturate(0, -(kappa_n * xi_x), -(kappa_n * xi_y), mu * load)
+    if law == 3:                                   # Polach 2005
         k_a, k_s, mu_zero = polach_parameters[0], polach_parameters[1], polach_parameters[2]
         ratio, decay = polach_parameters[3], polach_parameters[4]
         if mu_zero <= 0.0:
             mu_zero = mu
         s = math.hypot(xi_x, xi_y)
-        mu_s = mu_zero * ((1.0 - ratio) * math.exp(-decay * s * abs(speed)) + ratio)
-        mu_n = mu_s * load
-        kalker = math.hypot(f11 * xi_x, f22 * xi_y)
+        mu_n = mu_zero * ((1.0 - ratio) * math.exp(-decay * s * abs(speed)) + ratio) * load
+        kalker = math.hypot(f11 * xi_x, f22 * xi_y)       # |F_K| = f_jj s
         positive = 1.0 if mu_n > 0.0 else 0.0
         eps = 0.25 * math.pi * kalker * (1.0 / mu_n if mu_n > 0.0 else 0.0)
+        # F / |F_K| = (1/2) [kA / (1 + (kA eps)^2) + arctan(kS eps) / eps]: finite at eps = 0
         slip = k_s if eps < 1e-8 else math.atan(k_s * eps) / eps
         per_kalker = positive * 0.5 * (k_a / (1.0 + (k_a * eps) ** 2) + slip)
-        f_jj = kalker * (1.0 / s if s > 0.0 else 0.0)
-        scale = per_kalker * f_jj
+        # F xi / s = (F / |F_K|) f_jj xi, f_jj = |F_K| / s
+        scale = per_kalker * (kalker * (1.0 / s if s > 0.0 else 0.0))
         return -scale * xi_x, -scale * xi_y
-    else:                                          # Kalker's linear forces with spin
-        fx_lin = -(f11 * xi_x)
-        fy_lin = -(f22 * xi_y) - f23 * phi
-        mu_n = mu * load
-    positive = 1.0 if mu_n > 0.0 else 0.0
-    t = math.hypot(fx_lin, fy_lin) * (1.0 / mu_n if mu_n > 0.0 else 0.0)
-    if law == 0:                                   # eq 18's saturation
-        scale = positive / math.sqrt(1.0 + t * t)
-    else:                                          # Johnson-Vermeulen
-        scale = positive * (1.0 - t / 3.0 + t * t / 27.0 if t <= 3.0 else 1.0 / max(t, 3.0))
-    return fx_lin * scale, fy_lin * scale
+    # Kalker's linear forces with spin, saturated (law 0: eq 18's form, 1: Johnson-Vermeulen)
+    return saturate(law, -(f11 * xi_x), -(f22 * xi_y) - f23 * phi, mu * load)
+
+
+@kernel
+def _creep_all(law, f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed, kappa,
+               polach_parameters, fx, fy):
+    """:func:`creep_force` over flat arrays, into ``fx``, ``fy``."""
+    for i in range(fx.shape[0]):
+        fx[i], fy[i] = creep_force(law, f11[i], f22[i], f23[i], xi_x[i], xi_y[i], phi[i],
+                                   normal_force[i], mu[i], speed[i], kappa,
+                                   polach_parameters)
+
+
+def _law_forces(law, f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed, kappa,
+                parameters):
+    """:func:`creep_force` of law code ``law`` at every point of the broadcast arrays."""
+    shape, flat = _flat(f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed)
+    fx, fy = np.empty(flat[0].size), np.empty(flat[0].size)
+    _creep_all(law, *flat, float(kappa), np.array(parameters, dtype=float), fx, fy)
+    return _shaped(shape, fx, fy)
 
 
 def canonical_law(law):
@@ -300,23 +317,12 @@ def creep_law(law="mazilu", kappa=0.0, polach_parameters=POLACH_DRY):
         ``f(f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed)`` -> (fx, fy) [N], the
         arguments as for :func:`creep_forces`.
     """
-    name = canonical_law(law)
-    if name in KALKER_SATURATIONS:
-        saturate = KALKER_SATURATIONS[name]
+    code = LAW_CODES[canonical_law(law)]
 
-        def kalker(f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed=0.0):
-            fx_lin = -np.multiply(f11, xi_x)
-            fy_lin = -np.multiply(f22, xi_y) - np.multiply(f23, phi)
-            return saturate(fx_lin, fy_lin, np.multiply(mu, np.maximum(normal_force, 0.0)))
-        return kalker
-    if name == "mazilu-eq18":
-        def eq18(f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed=0.0):
-            return mazilu_eq18(f11, f22, xi_x, xi_y, normal_force, mu, kappa)
-        return eq18
-
-    def polach_law(f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed=0.0):
-        return polach(f11, f22, xi_x, xi_y, normal_force, speed, polach_parameters, mu)
-    return polach_law
+    def law_forces(f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed=0.0):
+        return _law_forces(code, f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed,
+                           kappa, polach_parameters)
+    return law_forces
 
 
 def creep_forces(f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, law="mazilu", speed=0.0):
