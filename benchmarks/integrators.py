@@ -13,17 +13,18 @@ side mean much.
 
 1. ``defect``: ``scenarios/y32_defect_4.6mm.toml`` (the Y32 bogie on the elastic track in
    flange contact, implicit interface solve at H = 0.5 ms) to ``--defect-stop`` s: RK4 at
-   0.25 ms (the scenario's ``solver_step``) against ros34pw2 / ros2 at 0.5 ms.  The
+   0.25 ms (the scenario's ``solver_step``) against ros34pw2 and ros2 at 0.5 ms.  The
    reference is the monolithic run (``railcosim run --monolithic``: DOP853 at rtol 1e-8, the
    same models in one ODE, the same communication points).  Printed: the peak guiding force
    of the leading wheelset (the larger of left and right, max over time, as
    ``validation/coupling_study.py``) and its error against the reference's, and the largest
    difference of the time histories of that guiding force and of the leading wheelset's
-   lateral displacement from the reference's, relative to their peaks; the trials (doSteps
-   per component) per communication step;
+   lateral displacement from the reference's (``dY hist``, ``dy hist``) and from RK4's
+   (``dY rk4``, ``dy rk4``: the integrator's share), relative to their peaks; the trials
+   (doSteps per component) per communication step;
 2. ``startup``: ``scenarios/startup_060EA.toml`` (the 060-EA Co-Co locomotive from
    standstill, Jacobi at H = 1 ms) to ``--startup-stop`` s: RK4 at 0.1 ms (the scenario's)
-   against the Rosenbrock-W methods at 1 ms.  The reference is RK4 at 0.05 ms (converged:
+   against ros34pw2 at 1 and 0.5 ms and ros2 at 1 ms.  The reference is RK4 at 0.05 ms (converged:
    ros34pw2 at 0.1, 0.5 and 1 ms agree with it to 0.1 %, while RK4 at 0.1 ms, at its
    stability limit near standstill, gives -6.5 kN for +2.9 kN at t = 0.05 s); printed: the
    largest differences from it of the first axle's tractive force, the speed and the total
@@ -68,6 +69,7 @@ CASES = {
                 ("rk4 0.05 ms", {"solver.method": "rk4", "solver.step": 5e-5}), [
         ("rk4 0.1 ms", {"solver.method": "rk4", "solver.step": 1e-4}),
         ("ros34pw2 1 ms", {"solver.method": "ros34pw2", "solver.step": 1e-3, **ROS}),
+        ("ros34pw2 0.5 ms", {"solver.method": "ros34pw2", "solver.step": 5e-4, **ROS}),
         ("ros2 1 ms", {"solver.method": "ros2", "solver.step": 1e-3, **ROS}),
     ]),
 }
@@ -128,7 +130,8 @@ def measure(case: str, stop: float, repeat: int) -> None:
         ref_peak = peak_guiding(ref)
         print(f"reference: monolithic, peak guiding force {ref_peak / 1e3:.4f} kN")
         print(f"{'integrator':>16} {'CPU [s]':>8} {'CPU/sim s':>10} {'trials/step':>12} "
-              f"{'peak Y [kN]':>12} {'vs ref':>8} {'dY hist':>8} {'dy hist':>8}")
+              f"{'peak Y [kN]':>12} {'vs ref':>8} {'dY hist':>8} {'dy hist':>8} "
+              f"{'dY rk4':>8} {'dy rk4':>8}")
     else:
         ref_run = run_case(path, stop, reference[1])
         ref = ref_run["results"]
@@ -148,9 +151,12 @@ def measure(case: str, stop: float, repeat: int) -> None:
         if reference is None:
             peak = peak_guiding(res)
             dY = max(history_difference(res, ref, g) for g in GUIDING)
+            rk4 = runs[variants[0][0]][0]["results"]
+            dY_rk4 = max(history_difference(res, rk4, g) for g in GUIDING)
             print(f"{label:>16} {cpu:8.2f} {cpu / stop:10.2f} {rs[0]['trials']:12.2f} "
                   f"{peak / 1e3:12.4f} {100 * (peak / ref_peak - 1):+7.3f}% {dY:8.1e} "
-                  f"{history_difference(res, ref, LATERAL):8.1e}")
+                  f"{history_difference(res, ref, LATERAL):8.1e} {dY_rk4:8.1e} "
+                  f"{history_difference(res, rk4, LATERAL):8.1e}")
         else:
             print(f"{label:>16} {cpu:8.2f} {cpu / stop:10.2f} "
                   + " ".join(f"{history_difference(res, ref, s):16.1e}"

@@ -2,11 +2,13 @@
 
 The wrapper is thin: it registers every parameter, input and output of the model with
 its unit and description, integrates the model over each communication step with a
-fixed-step solver (``solver.method``, ``solver.step``), realises higher-order coupling by
-extrapolating or interpolating its own inputs (``coupling.input_order``,
-``coupling.step_end_inputs``, see ``input_history``), writes a modelDescription that
-``fmpy.validation.validate_fmu`` accepts, and saves/restores/serialises its whole
-integrator state.
+fixed-step solver (``solver.method``, ``solver.step``: explicit RK4, or a linearly
+implicit Rosenbrock-W method for the stiff creep modes with its Jacobian's form and refresh
+interval ``solver.jacobian``, ``solver.jacobian_interval``, see ``integrators``), realises
+higher-order coupling by extrapolating or interpolating its own inputs
+(``coupling.input_order``, ``coupling.step_end_inputs``, see ``input_history``), writes a
+modelDescription that ``fmpy.validation.validate_fmu`` accepts, and saves/restores/serialises
+its whole integrator state (the Rosenbrock-W Jacobian and its time stamp included).
 
 The modelDescription states what the model declares: ``min``/``max`` of every numeric
 parameter with a finite bound (``Parameter.low``, ``high``; the start values are the
@@ -89,11 +91,12 @@ SOLVER_PARAMETERS = (
               "rate state), 'mechanical' also d(acceleration)/d(position) (one column per "
               "state), 'full' every row and column (a dense solve)",
               choices=("damping", "mechanical", "full")),
-    Parameter("solver.jacobian_interval", 0.0, "s",
+    Parameter("solver.jacobian_interval", 0.01, "s",
               "Simulated time between refreshes of a Rosenbrock-W method's Jacobian, taken "
               "at the accepted state and the inputs of the last good communication point "
               "(the same for every trial of a step); 0 refreshes it at every communication "
-              "point", low=0.0, high=1e3),
+              "point.  The peak guiding force of y32_defect_4.6mm (ros34pw2, 0.5 ms) is the "
+              "same to 1e-5 from 0 to 0.2 s (benchmarks/integrators.py)", low=0.0, high=1e3),
     Parameter("coupling.input_order", 0, "1",
               "Degree of the polynomial through the inputs of the last communication "
               "points used over a step: 0 hold, 1 linear, 2 quadratic", low=0, high=2),
