@@ -134,15 +134,17 @@ def test_the_array_creep_laws_are_the_point_law_at_every_point():
                 assert two[1].shape == (2, 4)
 
 
-def test_the_point_contact_data_are_the_vectorised_ones():
-    """``point_contact_data`` against ``contact_data`` (table path) over curvature sums
-    from round to slender ellipses both ways, the Kalker asymptotes included."""
+def test_contact_data_is_the_point_contact_data_at_every_point():
+    """``contact_data`` (table path, arrays) against ``point_contact_data`` (the kernels'
+    one point) over curvature sums from round to slender ellipses both ways, the Kalker
+    asymptotes included, and the exact path within the table's 1e-6."""
     A = np.geomspace(0.01, 500.0, 60)
     B = np.geomspace(500.0, 0.01, 60)
     vector = np.array(contact_data(A, B))
     point = np.array([point_contact_data(a, b, HERTZ_TABLE, KALKER_TABLE)
                       for a, b in zip(A, B)]).T
-    np.testing.assert_allclose(point, vector, rtol=1e-13, atol=0.0)
+    np.testing.assert_array_equal(point, vector)
+    np.testing.assert_allclose(np.array(contact_data(A, B, exact=True)), vector, rtol=2e-6)
 
 
 def test_one_kernel_call_per_derivative(monkeypatch):

@@ -98,6 +98,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .creep import broadcast_flat, reshaped
 from .kernels import kernel
 from .model import ParameterError
 from .tables import TableError, read_table
@@ -289,24 +290,41 @@ class HertzContact(NamedTuple):
     hertz_constant: np.ndarray  #: C_h with N = C_h delta^1.5 [N/m^1.5]
 
 
-def _hertz_mnr(A, B, exact):
-    """Hertz m, n, r of curvature sums A, B: exact solve, or the import-time table."""
+def _hertz_mnr(A, B):
+    """Exact Hertz m, n, r of curvature sums A, B (the table path is
+    :func:`point_contact_data`)."""
     ratio = np.maximum(A, B) / np.minimum(A, B)
-    if exact:
-        if np.ndim(ratio) == 0 and type(ratio) is np.float64:
-            return _exact_mnr(float(ratio))
-        return _hertz_of_k(_solve_k(ratio))[1:]
-    return np.exp(_HERTZ(np.log(ratio)))
+    if np.ndim(ratio) == 0 and type(ratio) is np.float64:
+        return _exact_mnr(float(ratio))
+    return _hertz_of_k(_solve_k(ratio))[1:]
+
+
+@kernel
+def ellipse_point(A, B, m, n, r):
+    """Semi-axes (a along x, b lateral) [m] and C_h [N/m^1.5] at REFERENCE_LOAD from the
+    Hertz m, n, r of ONE point of curvature sums A, B [1/m]."""
+    s = A + B
+    c = np.cbrt(3.0 * REFERENCE_LOAD / (4.0 * CONTACT_MODULUS * s))
+    if A <= B:
+        a, b = m * c, n * c
+    else:
+        a, b = n * c, m * c
+    return a, b, 4.0 * CONTACT_MODULUS / (3.0 * r * np.sqrt(r * s))
+
+
+@kernel
+def _ellipse_all(A, B, m, n, r, out):
+    """:func:`ellipse_point` over flat arrays, into the rows of ``out`` (3, n)."""
+    for i in range(A.shape[0]):
+        out[0, i], out[1, i], out[2, i] = ellipse_point(A[i], B[i], m[i], n[i], r[i])
 
 
 def _ellipse(A, B, m, n, r):
-    """Semi-axes (a along x, b lateral) and C_h at REFERENCE_LOAD from m, n, r."""
-    s = A + B
-    c = np.cbrt(3.0 * REFERENCE_LOAD / (4.0 * CONTACT_MODULUS * s))
-    major_x = A <= B
-    a = np.where(major_x, m, n) * c
-    b = np.where(major_x, n, m) * c
-    return a, b, 4.0 * CONTACT_MODULUS / (3.0 * r * np.sqrt(r * s))
+    """:func:`ellipse_point` at every point of the broadcast arrays."""
+    shape, flat = broadcast_flat(A, B, m, n, r)
+    out = np.empty((3, flat[0].size))
+    _ellipse_all(*flat, out)
+    return reshaped(shape, *out)
 
 
 def hertz_contact(normal_force, A, B):
@@ -329,7 +347,7 @@ def hertz_contact(normal_force, A, B):
     A, B = np.broadcast_arrays(np.asarray(A, dtype=float), np.asarray(B, dtype=float))
     if np.any(A <= 0.0) or np.any(B <= 0.0):
         raise ValueError("Hertz contact needs positive curvature sums A and B")
-    m, n, r = _hertz_mnr(A, B, exact=True)
+    m, n, r = _hertz_mnr(A, B)
     a1, b1, ch = _ellipse(A, B, m, n, r)
     load = np.maximum(np.asarray(normal_force, dtype=float), 0.0)
     scale = np.cbrt(load / REFERENCE_LOAD)
@@ -361,6 +379,72 @@ _KALKER = _Table([0.1, *np.linspace(0.2, 1.8, 9), 1.9], [
 ])
 
 
+@kernel
+def table_interval(xp, x):
+    """Interval i of increasing nodes ``xp`` that holds ``x`` clamped to [xp[0], xp[-1]]
+    (the number of inner nodes <= x, as ``_Table``), and the clamped x."""
+    n = xp.shape[0]
+    x = min(max(x, xp[0]), xp[n - 1])
+    lo, hi = 0, n - 2
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if xp[mid] <= x:
+            lo = mid
+        else:
+            hi = mid - 1
+    return lo, x
+
+
+@kernel
+def kalker_asymptote(g, long_in_x, nu):
+    """Kalker's slender-ellipse asymptotes C11, C22, C23 of ONE slenderness ``g`` [1]
+    (``long_in_x``: a > b) at Poisson's ratio ``nu`` (:func:`kalker_asymptotes`)."""
+    pi = math.pi
+    ln4 = math.log(4.0)
+    if long_in_x:
+        L = np.log(16.0 / g**2)
+        S = L - 2.0 * nu
+        W = (1.0 - nu) * L + 2.0 * nu
+        return (2.0 * pi / (S * g) * (1.0 + (3.0 - ln4) / S),
+                2.0 * pi / (g * W) * (1.0 + (1.0 - nu) * (3.0 - ln4) / W),
+                2.0 * pi / (3.0 * g**1.5 * ((1.0 - nu) * L - 2.0 + 4.0 * nu)))
+    return (pi**2 / (4.0 * (1.0 - nu)), 0.25 * pi**2,
+            pi * np.sqrt(g) / (3.0 * (1.0 - nu)) * (1.0 + nu * (np.log(16.0 / g) - 5.0)))
+
+
+@kernel
+def kalker_point(a, b, kalker):
+    """Kalker's f11 [N], f22 [N], f23 [N.m], f33 [N.m^2] of ONE ellipse of semi-axes a (along
+    x), b [m] (:func:`kalker_coefficients`, whose Notes give the method); ``kalker`` is
+    :data:`KALKER_TABLE`."""
+    kx, kf, ks, scales = kalker
+    g = a / b
+    long_in_x = g > 1.0
+    j, xg = table_interval(kx, 2.0 - 1.0 / g if long_in_x else g)
+    c11 = kf[0, j] + ks[0, j] * (xg - kx[j])
+    c22 = kf[1, j] + ks[1, j] * (xg - kx[j])
+    c23 = kf[2, j] + ks[2, j] * (xg - kx[j])
+    c33 = kf[3, j] + ks[3, j] * (xg - kx[j])
+    slender = min(g, 1.0 / g)
+    if slender < KALKER_TABLE_END:
+        a11, a22, a23 = kalker_asymptote(slender, long_in_x, POISSON_RATIO)
+        weight = slender / KALKER_TABLE_END
+        col = 1 if long_in_x else 0
+        c11 = a11 * (1.0 + (scales[0, col] - 1.0) * weight)
+        c22 = a22 * (1.0 + (scales[1, col] - 1.0) * weight)
+        c23 = a23 * (1.0 + (scales[2, col] - 1.0) * weight)
+    ab = a * b
+    gab = SHEAR_MODULUS * ab
+    return gab * c11, gab * c22, gab * np.sqrt(ab) * c23, gab * ab * c33
+
+
+@kernel
+def _kalker_all(a, b, kalker, out):
+    """:func:`kalker_point` over flat arrays, into the rows of ``out`` (4, n)."""
+    for i in range(a.shape[0]):
+        out[0, i], out[1, i], out[2, i], out[3, i] = kalker_point(a[i], b[i], kalker)
+
+
 def kalker_asymptotes(g, long_in_x, nu=POISSON_RATIO):
     """Kalker's slender-ellipse asymptotes of C11, C22, C23 as g -> 0 (Kalker 1990).
 
@@ -385,22 +469,11 @@ def kalker_asymptotes(g, long_in_x, nu=POISSON_RATIO):
         CONTACT program uses them below g = 0.1 (eve70a/CONTACT, src/m_hertz.f90, linrol).
         Asymptotes of g -> 0: within 4 % of the table at g = 0.1 (nu = 0.25).
     """
-    g = np.asarray(g, dtype=float)
-    pi = math.pi
-    ln4 = math.log(4.0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        L = np.log(16.0 / g**2)
-        S = L - 2.0 * nu
-        W = (1.0 - nu) * L + 2.0 * nu
-        c11 = np.where(long_in_x, 2.0 * pi / (S * g) * (1.0 + (3.0 - ln4) / S),
-                       pi**2 / (4.0 * (1.0 - nu)))
-        c22 = np.where(long_in_x, 2.0 * pi / (g * W) * (1.0 + (1.0 - nu) * (3.0 - ln4) / W),
-                       0.25 * pi**2)
-        c23 = np.where(long_in_x,
-                       2.0 * pi / (3.0 * g**1.5 * ((1.0 - nu) * L - 2.0 + 4.0 * nu)),
-                       pi * np.sqrt(g) / (3.0 * (1.0 - nu))
-                       * (1.0 + nu * (np.log(16.0 / g) - 5.0)))
-    return c11, c22, c23
+    shape, (g, long_in_x) = broadcast_flat(g, long_in_x)
+    point = getattr(kalker_asymptote, "py_func", kalker_asymptote)   # plain: no compile
+    out = np.array([point(gi, li != 0.0, nu) for gi, li in zip(g, long_in_x)],
+                   dtype=float).reshape(-1, 3).T
+    return reshaped(shape, *out)
 
 
 def _asymptote_scales():
@@ -439,22 +512,10 @@ def kalker_coefficients(a, b):
     (which no creep law's force uses) holds its g = 0.2 value below g = 0.2: no source of
     C33 at g = 0.1 was found.
     """
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    g = a / b
-    long_in_x = g > 1.0
-    c11, c22, c23, c33 = _KALKER(np.where(long_in_x, 2.0 - 1.0 / g, g))
-    slender = np.minimum(g, 1.0 / g)
-    below = slender < KALKER_TABLE_END
-    if np.any(below):
-        asym = kalker_asymptotes(slender, long_in_x)
-        weight = slender / KALKER_TABLE_END
-        fitted = [c * (1.0 + (np.where(long_in_x, s_long, s_short) - 1.0) * weight)
-                  for c, (s_short, s_long) in zip(asym, _ASYMPTOTE_SCALE)]
-        c11, c22, c23 = (np.where(below, f, c) for f, c in zip(fitted, (c11, c22, c23)))
-    ab = a * b
-    gab = SHEAR_MODULUS * ab
-    return gab * c11, gab * c22, gab * np.sqrt(ab) * c23, gab * ab * c33
+    shape, (a, b) = broadcast_flat(a, b)
+    out = np.empty((4, a.size))
+    _kalker_all(a, b, KALKER_TABLE, out)
+    return reshaped(shape, *out)
 
 
 # ------------------------------------------------- the same at one point, compiled kernels
@@ -468,79 +529,29 @@ KALKER_TABLE = (_KALKER.xp, _KALKER.fp, np.ascontiguousarray(_KALKER.slope),
 
 
 @kernel
-def table_interval(xp, x):
-    """Interval i of increasing nodes ``xp`` that holds ``x`` clamped to [xp[0], xp[-1]]
-    (the number of inner nodes <= x, as ``_Table``), and the clamped x."""
-    n = xp.shape[0]
-    x = min(max(x, xp[0]), xp[n - 1])
-    lo, hi = 0, n - 2
-    while lo < hi:
-        mid = (lo + hi + 1) // 2
-        if xp[mid] <= x:
-            lo = mid
-        else:
-            hi = mid - 1
-    return lo, x
-
-
-@kernel
-def kalker_asymptote(g, long_in_x):
-    """:func:`kalker_asymptotes` of one slenderness ``g`` (float) [1]: C11, C22, C23."""
-    nu = POISSON_RATIO
-    pi = math.pi
-    ln4 = math.log(4.0)
-    if long_in_x:
-        L = np.log(16.0 / g**2)
-        S = L - 2.0 * nu
-        W = (1.0 - nu) * L + 2.0 * nu
-        return (2.0 * pi / (S * g) * (1.0 + (3.0 - ln4) / S),
-                2.0 * pi / (g * W) * (1.0 + (1.0 - nu) * (3.0 - ln4) / W),
-                2.0 * pi / (3.0 * g**1.5 * ((1.0 - nu) * L - 2.0 + 4.0 * nu)))
-    return (pi**2 / (4.0 * (1.0 - nu)), 0.25 * pi**2,
-            pi * np.sqrt(g) / (3.0 * (1.0 - nu)) * (1.0 + nu * (np.log(16.0 / g) - 5.0)))
-
-
-@kernel
 def point_contact_data(A, B, hertz, kalker):
     """:func:`contact_data` (the table path, ``exact=False``) of ONE point of curvature
-    sums A, B > 0 [1/m], for the compiled kernels: the nine fields of
-    :class:`ContactData` (A, B, C_h, a_ref, b_ref, f11_ref, f22_ref, f23_ref, f33_ref) as
-    floats.  ``hertz`` is :data:`HERTZ_TABLE`, ``kalker`` :data:`KALKER_TABLE`; every
-    operation is that of :func:`_hertz_mnr`, :func:`_ellipse` and
-    :func:`kalker_coefficients`, in the same order."""
+    sums A, B > 0 [1/m]: the nine fields of :class:`ContactData` (A, B, C_h, a_ref, b_ref,
+    f11_ref, f22_ref, f23_ref, f33_ref) as floats.  ``hertz`` is :data:`HERTZ_TABLE` (ln m,
+    ln n, ln r against ln(curvature ratio), linear, clamped), ``kalker``
+    :data:`KALKER_TABLE`."""
     hx, hf, hs = hertz
     ratio = max(A, B) / min(A, B)
     i, lx = table_interval(hx, np.log(ratio))
     m = np.exp(hf[0, i] + hs[0, i] * (lx - hx[i]))
     n = np.exp(hf[1, i] + hs[1, i] * (lx - hx[i]))
     r = np.exp(hf[2, i] + hs[2, i] * (lx - hx[i]))
-    s = A + B
-    c = np.cbrt(3.0 * REFERENCE_LOAD / (4.0 * CONTACT_MODULUS * s))
-    if A <= B:
-        a, b = m * c, n * c
-    else:
-        a, b = n * c, m * c
-    ch = 4.0 * CONTACT_MODULUS / (3.0 * r * np.sqrt(r * s))
-    # Kalker's coefficients (kalker_coefficients)
-    kx, kf, ks, scales = kalker
-    g = a / b
-    long_in_x = g > 1.0
-    j, xg = table_interval(kx, 2.0 - 1.0 / g if long_in_x else g)
-    c11 = kf[0, j] + ks[0, j] * (xg - kx[j])
-    c22 = kf[1, j] + ks[1, j] * (xg - kx[j])
-    c23 = kf[2, j] + ks[2, j] * (xg - kx[j])
-    c33 = kf[3, j] + ks[3, j] * (xg - kx[j])
-    slender = min(g, 1.0 / g)
-    if slender < KALKER_TABLE_END:
-        a11, a22, a23 = kalker_asymptote(slender, long_in_x)
-        weight = slender / KALKER_TABLE_END
-        col = 1 if long_in_x else 0
-        c11 = a11 * (1.0 + (scales[0, col] - 1.0) * weight)
-        c22 = a22 * (1.0 + (scales[1, col] - 1.0) * weight)
-        c23 = a23 * (1.0 + (scales[2, col] - 1.0) * weight)
-    ab = a * b
-    gab = SHEAR_MODULUS * ab
-    return (A, B, ch, a, b, gab * c11, gab * c22, gab * np.sqrt(ab) * c23, gab * ab * c33)
+    a, b, ch = ellipse_point(A, B, m, n, r)
+    f11, f22, f23, f33 = kalker_point(a, b, kalker)
+    return (A, B, ch, a, b, f11, f22, f23, f33)
+
+
+@kernel
+def _contact_all(A, B, hertz, kalker, out):
+    """:func:`point_contact_data` over flat arrays, into the rows of ``out`` (9, n)."""
+    for i in range(A.shape[0]):
+        (out[0, i], out[1, i], out[2, i], out[3, i], out[4, i], out[5, i], out[6, i],
+         out[7, i], out[8, i]) = point_contact_data(A[i], B[i], hertz, kalker)
 
 
 # ------------------------------------------------------------------------- contact data
@@ -593,10 +604,15 @@ def contact_data(A, B, exact=False):
     ``exact=False`` (hot path) takes m, n, r from the import-time table (relative error
     < 1e-6); ``exact=True`` solves for the eccentricity (for precomputed constants).
     """
-    A = np.asarray(A, dtype=float)
-    B = np.asarray(B, dtype=float)
-    a, b, ch = _ellipse(A, B, *_hertz_mnr(A, B, exact))
-    return ContactData(A, B, ch, a, b, *kalker_coefficients(a, b))
+    if exact:
+        A = np.asarray(A, dtype=float)
+        B = np.asarray(B, dtype=float)
+        a, b, ch = _ellipse(A, B, *_hertz_mnr(A, B))
+        return ContactData(A, B, ch, a, b, *kalker_coefficients(a, b))
+    shape, (A, B) = broadcast_flat(A, B)
+    out = np.empty((9, A.size))
+    _contact_all(A, B, HERTZ_TABLE, KALKER_TABLE, out)
+    return ContactData(*reshaped(shape, *out))
 
 
 # ----------------------------------------------------------------------------- profiles

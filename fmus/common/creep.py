@@ -91,22 +91,23 @@ def _saturate_all(law, fx_lin, fy_lin, mu_n, fx, fy):
         fx[i], fy[i] = saturate(law, fx_lin[i], fy_lin[i], mu_n[i])
 
 
-def _flat(*values):
-    """The broadcast shape of ``values`` and each as a flat contiguous float array."""
+def broadcast_flat(*values):
+    """The broadcast shape of ``values`` and each as a flat contiguous float array: the
+    arguments of a kernel that applies a point function at every point."""
     arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in values))
     return arrays[0].shape, [np.ascontiguousarray(a).reshape(-1) for a in arrays]
 
 
-def _shaped(shape, *flat):
-    """The flat results in ``shape`` (numpy scalars for a scalar shape)."""
+def reshaped(shape, *flat):
+    """The flat results of such a kernel in ``shape`` (numpy scalars for a scalar shape)."""
     return tuple(f.reshape(shape)[()] if shape == () else f.reshape(shape) for f in flat)
 
 
 def _saturated(law, fx_lin, fy_lin, mu_n):
-    shape, (fx_lin, fy_lin, mu_n) = _flat(fx_lin, fy_lin, mu_n)
+    shape, (fx_lin, fy_lin, mu_n) = broadcast_flat(fx_lin, fy_lin, mu_n)
     fx, fy = np.empty(fx_lin.size), np.empty(fx_lin.size)
     _saturate_all(law, fx_lin, fy_lin, mu_n, fx, fy)
-    return _shaped(shape, fx, fy)
+    return reshaped(shape, fx, fy)
 
 
 def saturate_mazilu(fx_lin, fy_lin, mu_n):
@@ -284,10 +285,10 @@ def _creep_all(law, f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed, kap
 def _law_forces(law, f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed, kappa,
                 parameters):
     """:func:`creep_force` of law code ``law`` at every point of the broadcast arrays."""
-    shape, flat = _flat(f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed)
+    shape, flat = broadcast_flat(f11, f22, f23, xi_x, xi_y, phi, normal_force, mu, speed)
     fx, fy = np.empty(flat[0].size), np.empty(flat[0].size)
     _creep_all(law, *flat, float(kappa), np.array(parameters, dtype=float), fx, fy)
-    return _shaped(shape, fx, fy)
+    return reshaped(shape, fx, fy)
 
 
 def canonical_law(law):
