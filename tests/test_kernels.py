@@ -257,6 +257,21 @@ def test_after_the_builds_warm_up_a_fresh_fmu_instance_compiles_nothing(fmu_path
         {p.stem: True for p in used}
 
 
+def test_the_warm_up_runs_each_fmu_once_says_how_long_and_marks_it(fmu_paths, tmp_path,
+                                                                    monkeypatch):
+    monkeypatch.setenv("RAILCOSIM_CACHE_DIR", str(tmp_path / "cache"))
+    fmu = fmu_paths["Adder"]             # a small FMU: its bundle holds common/'s kernels
+    assert build.bundle(fmu).has_kernels
+    lines = []
+    stats = build.warm_up([fmu], log=lines.append)
+    assert set(stats) == {build.bundle(fmu).package}
+    assert len(lines) == 1 and lines[0].startswith("warmed   the kernels of 1 FMU(s) in ")
+    assert " s CPU; " in lines[0] and str(tmp_path / "cache") in lines[0]
+    marker = build.warm_marker(fmu)
+    assert marker.is_file() and marker.is_relative_to(tmp_path / "cache")
+    assert build.warm_up([fmu], log=lines.append) is None and len(lines) == 1   # done
+
+
 def test_the_fmu_stamp_read_from_its_zip_is_the_stamp_its_kernels_compute(fmu_paths,
                                                                            tmp_path):
     import zipfile
