@@ -14,7 +14,8 @@ To regenerate them from a checkout of that (or any) commit::
 
     git worktree add /tmp/wt-ref ab6884b
     cd /tmp/wt-ref && python3 -m venv .venv && .venv/bin/pip install -q -e .
-    .venv/bin/python /work/main/tests/bogie_kernel_cases.py /work/main/tests/data/bogie_reference.npz
+    .venv/bin/python /work/main/tests/bogie_kernel_cases.py \
+        /work/main/tests/data/bogie_reference.npz
 
 (the script imports ``railcosim`` from the interpreter that runs it, so the values are those
 of the checkout installed in that interpreter).
@@ -67,7 +68,8 @@ CASES.update({
     "y32-linearised-cone": ("Y32BogieModel", {"contact.profile": "linearised",
                                               "contact.conicity": float(np.tan(0.025))},
                             "tread", {}),
-    "y32-slow": ("Y32BogieModel", {"speed": 0.5, "contact.creep_reference_speed": 1.0}, "flange", {}),
+    "y32-slow": ("Y32BogieModel", {"speed": 0.5, "contact.creep_reference_speed": 1.0},
+                 "flange", {}),
     "coco-default": ("CoCoBogieModel", {}, "flange", {"torques": True}),
     "coco-carbody": ("CoCoBogieModel", {"speed.source": "carbody", "axle2.motor_side": 0},
                      "tread", {"torques": True, "carbody": True, "curve": True}),
