@@ -28,7 +28,10 @@ conditions (what ``railcosim.master.simulate`` runs), and prints medians of:
   ``Component.get`` of the connected outputs, ``Component.put`` of the connected inputs,
   ``get_state`` + ``free_state`` and ``set_state`` (each repeated ``--calls`` times; the
   same values set again and the saved state restored, so the run is not changed; no
-  model work: the outputs are current, and a put does not evaluate them).
+  model work: the outputs are current, and a put does not evaluate them), and from them
+  the FMI calls' cost per trial (one get and one put per component, a save per step and a
+  restore per trial after a step's first).  These are hot-loop figures: inside a run,
+  between the models' work, the same calls cost more.
 
 Only the public master API is used, so the same file measures an older commit (copy it into
 a worktree of that commit and run it with that worktree's environment).
@@ -187,10 +190,18 @@ def main() -> None:
           f"({med('trials'):.0f} doStep calls per FMU)")
     print(f"  master + FMI per trial           {1e6 * med('per_trial_cpu'):7.1f} us CPU "
           f"({1e6 * med('per_trial_wall'):.1f} us wall)")
+    per_trial = 0.0
+    saves = r0["steps"] / med("trials")     # a save per step, a restore per further trial
     for n, cost in r0["calls"].items():
-        text = ", ".join(f"{key} {1e6 * statistics.median(r['calls'][n][key] for r in runs):.2f}"
-                         for key in cost)
+        costs = {key: statistics.median(r["calls"][n][key] for r in runs) for key in cost}
+        text = ", ".join(f"{key} {1e6 * c:.2f}" for key, c in costs.items())
         print(f"  FMI calls of {n} [us CPU]: {text}")
+        gets, puts, save, restore = costs.values()
+        per_trial += gets + puts + saves * save + (1 - saves) * restore
+    if r0["calls"]:
+        print(f"  of which FMI calls per trial   {1e6 * per_trial:7.1f} us CPU (the call costs "
+              f"above: a get and a put per component, a save per step, a restore per "
+              f"further trial)")
 
 
 if __name__ == "__main__":
