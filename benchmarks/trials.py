@@ -22,6 +22,15 @@ prints per case and variant:
   to the reference's, relative to the reference's largest value;
 - the CPU time of the run [s] (``time.process_time``, median of ``--repeat``, variants
   run alternately).
+
+Measured (0.6 s, FMUs of 90c7e1c, a busy 2-core machine; ``--variants old,default,"default
+rtol 1e-5"``): trials per step 3.04 / 2.35 / 2.15 on the 2.1 mm case and 4.21 / 3.31 / 2.95
+on the 4.6 mm case; Jacobian builds 9 / 2 / 1 and 41 / 12 / 11; peak guiding force
++0.034 % and +0.202 % against the monolithic reference and lateral error 1.65e-3 and
+3.97e-3 for all three.  By phase of the 4.6 mm case (default): 1.46 trials per step before
+the defect, 2.83 on the tread, 5.32 in deep flange contact (0.40-0.50 s), where a Jacobian
+built afresh by finite differences at every step still needs 3.76 trials besides the build:
+the residual is far from linear over the predictor's miss, not merely a stale Jacobian.
 """
 
 from __future__ import annotations

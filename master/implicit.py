@@ -6,22 +6,35 @@ values of their *lagged* inputs (those fed by components later in the order) fro
 start of the step.  This scheme makes those values consistent at the end of the step:
 
 1. save the state of every component (``fmi2GetFMUstate``);
-2. guess the lagged inputs at t + H (linear extrapolation of the last accepted values);
+2. guess the lagged inputs at t + H: the polynomial of degree ``predictor_order`` (2 by
+   default; 1 before issue 13) through the last accepted values, extrapolated;
 3. trial step: restore the states (not before the first trial: the components are at
    them), set every input once (the lagged ones to the guess), step every component in
    order with all inputs varying linearly over the step (``coupling.input_order = 1`` and
    every input stamped at t + H), read the connected outputs; the residual is guess - the
    outputs that feed the lagged inputs;
 4. Newton update of the guess with a Jacobian of the residual, kept up to date by Broyden's
-   rank-one updates and rebuilt by finite differences when the iteration stalls (a contact
-   opening or closing changes it abruptly); repeat 3-4 until the residual is below
-   tolerance; the last trial is the accepted step;
+   rank-one updates (``scaled_broyden``: in variables scaled by their tolerances) and
+   rebuilt by finite differences when the iteration stalls (a contact opening or closing
+   changes it abruptly; ``broyden_first``: only when it stalls a second time in the step,
+   the first stall gets a rank-one update).  A build perturbs only the lagged inputs some
+   iterate can change (``skip_exogenous``: the track's curvature and cant, functions of
+   time alone, get the identity's column).  Repeat 3-4 until the residual is below
+   tolerance (``criterion = "residual"``, or ``"correction"``: the next Newton step is);
+   the last trial is the accepted step, stepped again only if a Jacobian build came after
+   it;
 5. where Newton does not converge (a jump in tabulated contact functions, a singular
    Jacobian), restore the states and take the step as two half steps, down to H / 16.
 
 With the forces of a wheel depending mostly on its own rail, the Jacobian is close to block
 diagonal, and one or two Newton iterations per step suffice once it is known (see
-``docs/interfaces.md`` for the measured iteration counts).
+``docs/interfaces.md`` for the measured iteration counts).  What each option saves on the
+Y32 bogie over the elastic track, tread and flange contact, is measured by
+``benchmarks/trials.py``: 3.04 -> 2.35 trials per step on 0.6 s of the default scenario,
+4.21 -> 3.31 in the flange contact of the 4.6 mm defect, the peak guiding force unchanged
+against the monolithic reference.  What stays: after the predictor the rail velocities miss
+their tolerance by a factor 10-1000 (the rail's own vibration, faster than a quadratic in
+H = 0.5 ms follows), so most steps need one Newton step or more.
 
 ``ImplicitInterface`` is a ``railcosim.master.algorithms.CouplingAlgorithm`` (registered
 there as "implicit"); it reaches the FMUs through the ``Exchange`` alone.  A step it cannot
@@ -42,11 +55,19 @@ TYPICAL = {"m": 1e-3, "m/s": 0.1, "rad": 1e-3, "rad/s": 0.1, "N": 1e4, "N.m": 1e
 
 
 class ImplicitInterface:
-    """Implicit Gauss-Seidel with state rollback (see the module docstring)."""
+    """Implicit Gauss-Seidel with state rollback (see the module docstring).
+
+    ``rtol`` [1]: the tolerance of a lagged input is rtol times the larger of its value
+    and its largest value so far, plus rtol times ``TYPICAL`` of its unit; at most
+    ``max_iterations`` Newton steps per trial step, ``max_halvings`` halvings.  The
+    solve before issue 13's item 3 is ``predictor_order=1, skip_exogenous=False,
+    broyden_first=False, scaled_broyden=False``."""
 
     name = "implicit"
     #: every input varies linearly over the step (the lagged ones towards the iterate)
     input_order = 1
+    #: a Newton step that leaves more than this fraction of the scaled residual norm stalls
+    stall_ratio = 0.5
 
     def __init__(self, exchange: Exchange, order: list[str], system: System,
                  rtol: float = 1e-6, max_iterations: int = 8, max_halvings: int = 4,
@@ -207,7 +228,7 @@ class ImplicitInterface:
             err_new = np.linalg.norm(r_new / tol_new)
             if err is None:
                 err = np.linalg.norm(r / tol)
-            if err_new > 0.5 * err:
+            if err_new > self.stall_ratio * err:
                 # stalled: the Jacobian changed (contact opened or closed): a rank-one
                 # update first where ``broyden_first``, else (or stalled again) rebuild it
                 stalls += 1
