@@ -24,8 +24,9 @@ cache here is keyed by *content* instead:
   ``~/.cache/railcosim``; so every copy of the same sources, wherever extracted and under
   whatever package name, finds the same compiled code;
 * the compiled code refers to its module by name (numba's environment of a function is
-  rebuilt by importing it); the cache records the module and package names it was
-  compiled under and maps them to the loading kernel's on load;
+  rebuilt by importing it; a kernel passed to a kernel is part of the signature): the
+  cache records the module and package names it was compiled under, maps them to the
+  loading kernel's on load, and pickles kernels by module and name, not by value;
 * it never breaks a model: an unwritable cache folder falls back to numba's own cache (and
   to none), a corrupt or foreign index or data file to compiling (and rewriting it).
 
@@ -60,8 +61,6 @@ KERNELS: list = []
 
 #: The source tree of the kernels below it: the folder holding ``common/kernels.py``.
 TREE = Path(__file__).resolve().parent.parent
-#: Its package name (``rcs_<fmu>_<hash>`` in an FMU, ``railcosim.fmus`` installed).
-TREE_PACKAGE = __name__.rsplit(".", 2)[0] if __name__.count(".") >= 2 else None
 
 #: Version of this cache's data-file layout (part of every data file).
 _LAYOUT = "railcosim-kernel-cache-1"
