@@ -50,19 +50,13 @@ def write_outputs(y: np.ndarray, frame_loads: np.ndarray, forces: np.ndarray, ra
     n = forces.shape[0] // 2
     k = 0
     for b in range(2):
-        for j in range(N_DOF):
-            y[k] = frame_loads[N_DOF * b + j]
-            k += 1
-        for i in range(n):
-            y[k] = forces[b * n + i] * radius
-            k += 1
-        for i in range(n):
-            y[k] = forces[b * n + i]
-            k += 1
+        y[k:k + N_DOF] = frame_loads[N_DOF * b:N_DOF * (b + 1)]
+        y[k + N_DOF:k + N_DOF + n] = forces[b * n:(b + 1) * n] * radius
+        y[k + N_DOF + n:k + N_DOF + 2 * n] = forces[b * n:(b + 1) * n]
+        k += N_DOF + 2 * n
     for part in (motion, body, extras):
-        for j in range(part.shape[0]):
-            y[k] = part[j]
-            k += 1
+        y[k:k + part.shape[0]] = part
+        k += part.shape[0]
 
 
 class CarBodyInterface:
