@@ -115,6 +115,25 @@ def test_stability_function_is_l_stable():
         assert abs(r[0]) < 1e-6
 
 
+def explicit_part_factor(method, h_omega: float) -> float:
+    """|R(i h omega)| of ``method`` with J = 0 (an oscillation the Jacobian leaves out)."""
+    h = 1e-3
+    lam = 1j * h_omega / h
+    stages = np.zeros(method.stages, dtype=complex)
+    for i in range(method.stages):
+        xi = 1.0 + method.a[i, :i] @ stages[:i]
+        stages[i] = h * method.gamma * (lam * xi + (method.c[i, :i] / h) @ stages[:i])
+    return abs(1.0 + method.m @ stages)
+
+
+def test_explicit_part_on_the_imaginary_axis():
+    """What the module docstring states: with J = 0, ROS2 amplifies every oscillation,
+    ROS34PW2 is stable up to |h omega| = 1.5 and not at 2."""
+    assert all(explicit_part_factor(ROS2, y) > 1.0 for y in (0.25, 0.5, 1.0, 1.5))
+    assert all(explicit_part_factor(ROS34PW2, y) < 1.0 for y in (0.25, 0.5, 1.0, 1.5))
+    assert explicit_part_factor(ROS34PW2, 2.0) > 1.0
+
+
 def test_fd_columns_of_a_nonlinear_function():
     def f(t, x):
         return np.array([np.sin(x[0]) * x[1], x[1] ** 2 + t, np.exp(x[2]) - x[0]])
@@ -160,15 +179,18 @@ def _inputs(starts: np.ndarray, k: int) -> np.ndarray:
     return starts * (1.0 + 1e-3 * wave) + 1e-6 * wave
 
 
-@pytest.mark.parametrize("method", ["ros2", "ros34pw2"])
-def test_repeated_step_after_restore_is_bit_identical(fmu_paths, method):
+@pytest.mark.parametrize(("method", "jacobian"), [("ros2", "damping"), ("ros34pw2", "damping"),
+                                                 ("ros34pw2", "mechanical"),
+                                                 ("ros34pw2", "full")])
+def test_repeated_step_after_restore_is_bit_identical(fmu_paths, method, jacobian):
     """The implicit master's pattern: save the state, step, restore, step again with other
     inputs (a trial), restore, step with the first inputs: the outputs equal the first
-    step's bit for bit, over a Jacobian refresh (interval 2 H) and with the saved state
-    serialised; the trials after the first pay no new Jacobian (stages per trial only)."""
+    step's bit for bit, over Jacobian refreshes (interval 2 H), for every form of the
+    Jacobian; the trials after the first pay no new Jacobian (stages per trial only)."""
     comp, in_vrs, starts, out_vrs, rhs_vr = _bogie(
-        fmu_paths, f"ros_restore_{method}",
-        {"solver.method": method, "solver.step": H, "solver.jacobian_interval": 2 * H})
+        fmu_paths, f"ros_restore_{method}_{jacobian}",
+        {"solver.method": method, "solver.step": H, "solver.jacobian": jacobian,
+         "solver.jacobian_interval": 2 * H})
     stages = ROSENBROCK_METHODS[method].stages
     try:
         for k in range(5):

@@ -37,6 +37,16 @@ b_i, and used in the transformed form (IV.7.25) that needs no product with ``J``
 
 with A = alpha Gamma^-1, C = diag(1/gamma) - Gamma^-1, m = b Gamma^-1.
 
+What the Jacobian leaves out is integrated explicitly.  With ``J`` = 0 a Rosenbrock-W
+method is an explicit Runge-Kutta method; on the imaginary axis (an undamped oscillation,
+h omega) ROS2's is unstable for every h omega > 0 (|R(0.5i)| = 1.008, |R(i)| = 1.12), while
+ROS34PW2's is stable up to |h omega| ~ 1.5 (|R(1.5i)| = 0.998, |R(2i)| = 1.81).  So with
+the damping block alone (``solver.jacobian = "damping"``) the stiff oscillations -- a
+wheelset's vertical motion on its Hertz springs on a rigid track -- must stay resolved:
+the 060-EA start-up at 1 ms runs with ros34pw2 and goes wrong with ros2 (its loads and
+tractive force collapse), which the stiffness block (``"mechanical"``) puts right
+(``benchmarks/integrators.py``).
+
 The linear solve is a callback ``solve(r) = W^-1 r``; :class:`SecondOrderW` builds it for a
 model of positions q and their rates v (``dq/dt = v``, ``dv/dt = a(q, v)``) from the blocks
 K = da/dq and C = da/dv of ``J = [[0, I], [K, C]]`` with one LU of the n_v x n_v matrix
