@@ -181,7 +181,8 @@ def main() -> None:
               f"{ref / 1e3:.3f} kN")
         print(f"{'variant':<18} {'trials/step':>11} {'median':>6} {'jac builds':>10} "
               f"{'jac trials':>10} {'pred err med':>12} {'p90':>8} {'<=1 tol':>7} "
-              f"{'peak [kN]':>9} {'vs mono':>8} {'lat err':>8} {'CPU [s]':>7}  histogram (trials: steps)")
+              f"{'peak [kN]':>9} {'vs mono':>8} {'lat err':>8} {'CPU [s]':>7}  "
+              "histogram (trials: steps)")
         for v in variants:
             r = dict(runs[v][-1])
             r["cpu_s"] = statistics.median(x["cpu_s"] for x in runs[v])

@@ -306,7 +306,9 @@ def test_the_quadratic_predictor_takes_a_quadratic_interface_in_one_trial_a_step
     misses it by 20 H^2 = 2e-5 m, hundreds of tolerances, and takes two; both accept the
     same level to the tolerance.  The first step: the predictor, one finite difference
     per lagged input, the Newton step."""
-    level = lambda t: 0.01 + 10.0 * t * t                # [m] of t [s]
+    def level(t):
+        return 0.01 + 10.0 * t * t                       # [m] of t [s]
+
     trials, accepted = {}, {}
     for order in (1, 2):
         _, solver = ball_on_floor(lambda depth: 0.0, 1e-3, 40, x0=1.0, level=level,
@@ -327,7 +329,9 @@ def test_columns_of_inputs_no_iterate_changes_are_skipped_after_the_first_build(
     changes it at the impact); the later builds (one Newton iteration a step: the halved
     steps of the impact rebuild the Jacobian) perturb the force alone, and the bounce is
     the same to 1e-9 m."""
-    level = lambda t: 1e-3 * np.sin(50 * t)              # [m]
+    def level(t):
+        return 1e-3 * np.sin(50 * t)                     # [m] of t [s]
+
     heights, solver = ball_on_floor(hertz, 1e-3, 200, level=level, skip_exogenous=True,
                                     max_iterations=1)
     stats = solver.stats()
