@@ -183,8 +183,9 @@ class BogieModel(Model):
         which also leaves the contact's arguments (wheels, rails, curvature per wheel), the
         wheel forces, spin torques, diagnostics and (speed, position, friction) in
         ``self._work``."""
-        return bogie_rates(float(t), np.asarray(x, dtype=float), np.asarray(u, dtype=float),
-                           *self._kernel_args)
+        # contiguous float arrays (no copy when they are): the kernel's one compiled signature
+        return bogie_rates(float(t), np.ascontiguousarray(x, dtype=float),
+                           np.ascontiguousarray(u, dtype=float), *self._kernel_args)
 
     def _static_wheelset_z(self) -> float:
         """Wheelset height [m] at which the contact carries the static axle load on a centred,
