@@ -257,6 +257,22 @@ def test_after_the_builds_warm_up_a_fresh_fmu_instance_compiles_nothing(fmu_path
         {p.stem: True for p in used}
 
 
+def test_the_bogie_fmu_extracted_twice_into_an_empty_cache_compiles_once(fmu_paths, tmp_path):
+    fmu = fmu_paths["Y32Bogie"]
+    info = build.bundle(fmu)
+    if not info.has_kernels:
+        pytest.skip("the bogie defines no kernels yet")
+    cache = tmp_path / "cache"
+    env = _env(RAILCOSIM_CACHE_DIR=cache)
+    first = json.loads(_python(RUN_FMUS, fmu, info.package, env=env).splitlines()[-1])
+    files = _files(cache)
+    second = json.loads(_python(RUN_FMUS, fmu, info.package, env=env).splitlines()[-1])
+    assert first[info.package]["compiled"] >= 1 and first[info.package]["loaded"] == 0
+    assert second[info.package]["compiled"] == 0
+    assert second[info.package]["loaded"] >= 1
+    assert _files(cache) == files                        # the second wrote nothing
+
+
 def test_the_warm_up_runs_each_fmu_once_says_how_long_and_marks_it(fmu_paths, tmp_path,
                                                                     monkeypatch):
     monkeypatch.setenv("RAILCOSIM_CACHE_DIR", str(tmp_path / "cache"))
