@@ -2,6 +2,7 @@
 beside interpreted ones.
 
     python benchmarks/carbody_derivatives.py [--number N] [--repeat R] [--runs K]
+                                             [--baseline PYTHON]
 
 Builds each car body from the build registry (``master/build.py``) with the parameters of
 its scenario: the 060-EA of ``scenarios/startup_060EA.toml`` (traction controller in
@@ -18,7 +19,10 @@ plain Python, ``fmus/common/kernels.py``) runs ``--runs`` times in a fresh inter
 modes alternating; every run reports the median over ``--repeat`` repeats of the CPU time
 (``time.process_time``) per call of ``N`` calls, after one warm-up call (the compile or
 the cache load is not counted).  Printed: per point and call the median over the runs of
-each mode [us] and the ratio interpreted / compiled.
+each mode [us] and the ratio interpreted / compiled.  ``--baseline PYTHON`` adds a third
+column, the same runs by another interpreter (e.g. ``/tmp/wt/.venv/bin/python`` of a
+worktree of an older commit with its own editable install: that checkout's code, timed by
+this script), and its ratio to compiled.
 """
 
 from __future__ import annotations
@@ -104,14 +108,16 @@ def child(number: int, repeat: int) -> dict:
     return result
 
 
-def measure(mode: str, number: int, repeat: int) -> dict:
+def measure(mode: str, number: int, repeat: int, python: str = sys.executable) -> dict:
+    """One run in a fresh interpreter: ``mode`` compiled, interpreted or baseline (the
+    interpreter ``python``, its default mode)."""
     env = dict(os.environ, RAILCOSIM_NUMBA="0" if mode == "interpreted" else "1")
-    out = subprocess.run([sys.executable, __file__, "--child", "--number", str(number),
+    out = subprocess.run([python, __file__, "--child", "--number", str(number),
                           "--repeat", str(repeat)], env=env, capture_output=True, text=True)
     if out.returncode:
         raise SystemExit(f"error: the {mode} run failed: {out.stderr.strip()[-2000:]}")
     data = json.loads(out.stdout.strip().splitlines()[-1])
-    if data.pop("compiled") != (mode == "compiled"):
+    if data.pop("compiled") != (mode == "compiled") and mode != "baseline":
         raise SystemExit(f"error: the {mode} run did not run in that mode (numba missing?)")
     return data
 
@@ -121,22 +127,30 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--number", type=int, default=20000, help="calls per repeat")
     ap.add_argument("--repeat", type=int, default=5, help="repeats per run (median)")
     ap.add_argument("--runs", type=int, default=3, help="fresh interpreters per mode")
+    ap.add_argument("--baseline", metavar="PYTHON",
+                    help="also time the railcosim this interpreter imports")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
         print(json.dumps(child(args.number, args.repeat)))
         return 0
-    runs: dict[str, list[dict]] = {m: [] for m in MODES}
+    modes = MODES + (("baseline",) if args.baseline else ())
+    runs: dict[str, list[dict]] = {m: [] for m in modes}
     for _ in range(args.runs):
-        for mode in MODES:                    # alternately: the same machine load
-            runs[mode].append(measure(mode, args.number, args.repeat))
+        for mode in modes:                    # alternately: the same machine load
+            python = args.baseline if mode == "baseline" else sys.executable
+            runs[mode].append(measure(mode, args.number, args.repeat, python))
     print(f"car body CPU time per call [us], median of {args.runs} runs per mode "
           f"(each the median of {args.repeat} x {args.number} calls)")
-    print(f"{'point/call':<30} {'compiled':>10} {'interpreted':>12} {'ratio':>7}")
+    head = f"{'point/call':<30} {'compiled':>10} {'interpreted':>12} {'ratio':>7}"
+    print(head + (f" {'baseline':>10} {'ratio':>7}" if args.baseline else ""))
     for key in runs["compiled"][0]:
-        c = statistics.median(r[key] for r in runs["compiled"])
-        i = statistics.median(r[key] for r in runs["interpreted"])
-        print(f"{key:<30} {c:10.2f} {i:12.2f} {i / c:7.1f}")
+        med = {m: statistics.median(r[key] for r in runs[m]) for m in modes}
+        c, i = med["compiled"], med["interpreted"]
+        line = f"{key:<30} {c:10.2f} {i:12.2f} {i / c:7.1f}"
+        if args.baseline:
+            line += f" {med['baseline']:10.2f} {med['baseline'] / c:7.1f}"
+        print(line)
     return 0
 
 
