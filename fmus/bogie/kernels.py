@@ -286,6 +286,12 @@ def contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, tables, forces, 
                 z_contact = z + se * roll - drop
                 approach_base = rail_z - z_contact
             else:
+                approach = (shift - clearance) * sin_flange
+                if approach <= 0.0:
+                    # a flange out of contact: zero normal force, zero creep coefficients,
+                    # hence exactly zero forces (adding them changes no sum): skipped
+                    diag[1, w] = 0.0
+                    continue
                 radius, angle = r_flange, a_flange
                 hc, f11r, f22r, f23r, f33r = flange[2], flange[5], flange[6], flange[7], \
                     flange[8]
@@ -294,8 +300,6 @@ def contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, tables, forces, 
             s_sin_d = s * sin_d
             if p == 0:
                 approach = approach_base * cos_d
-            else:
-                approach = (shift - clearance) * sin_flange
             pen = max(approach, 0.0)
             normal = hc * pen * np.sqrt(pen)
             xi_x = (vx_base - radius * omega) / v_ref
