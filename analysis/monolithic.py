@@ -522,25 +522,58 @@ IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
 #: Jacobians of the implicit methods: the assembly's central differences
 #: (:meth:`Assembly.jacobian`) or scipy's own forward differences
 JACOBIANS = ("assembly", "scipy")
+#: the reference's solver and tolerances (relative [1], absolute in the states' SI units):
+#: why, in :func:`simulate_monolithic`'s docstring
+DEFAULT_METHOD, DEFAULT_RTOL, DEFAULT_ATOL = "DOP853", 1e-6, 1e-8
 
 
-def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
-                        atol: float = 1e-10, method: str = "DOP853",
-                        jacobian: str = "assembly"):
-    """Solve the assembled ODE with a scipy solver at tight tolerances (``rtol`` [1],
-    ``atol`` in the states' SI units) and write the same results file as
-    ``railcosim.master.run.simulate`` (same columns, same communication points, same decimation).
+def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RTOL,
+                        atol: float = DEFAULT_ATOL, method: str = DEFAULT_METHOD,
+                        jacobian: str = "assembly", max_step: float = np.inf):
+    """Solve the assembled ODE with a scipy solver (``method``, one of ``METHODS``) at
+    tolerances ``rtol`` [1] and ``atol`` (in the states' SI units) and write the same results
+    file as ``railcosim.master.run.simulate`` (same columns, same communication points, same
+    decimation).
 
-    The default is DOP853 (explicit, 8th order): on the Y32 bogie on the elastic track,
-    0.5 s of the 2.1 mm defect case at rtol 1e-8, atol 1e-10 took 7.5 s and 15 629
-    right-hand sides, against 20.8 s (LSODA) and 20.5 s (Radau, finite-difference
-    Jacobian) for the same peak displacement to 7 digits
-    (``python benchmarks/monolithic_solvers.py --stop 0.5``): the fastest contact modes
-    (~4 kHz) are resolved at the steps the accuracy asks for anyway, so a stiff method buys
-    nothing there.  ``method = "Radau"`` or ``"BDF"`` is there for stiffer models.  The
-    implicit methods (``IMPLICIT_METHODS``) take ``jacobian``: ``"assembly"``, the central
-    differences of :meth:`Assembly.jacobian` (the evaluations of the models a column leaves
-    alone reused), or ``"scipy"``, scipy's forward differences.
+    The default is DOP853 (explicit, 8th order) at rtol 1e-6, atol 1e-8; until issue 13 it
+    was the same at rtol 1e-8, atol 1e-10 (``rtol=1e-8, atol=1e-10``, or ``railcosim run
+    --monolithic --rtol 1e-8``, still gives it).  Measured over 0 to 0.86 s, through the
+    first flange impact, recording every signal of the scenario every 0.1 ms
+    (``python benchmarks/monolithic_solvers.py``; rhs: the right-hand sides per simulated
+    second, the Jacobians' included; peak: the leading wheelset's peak guiding force against
+    DOP853 at 1e-8; signals: the largest deviation of a recorded signal from it, relative to
+    that signal's largest magnitude):
+
+    ====================  ===============================  ===============================
+    run (atol = rtol/100)  y32_defect_2.1mm                 y32_defect_4.6mm
+    ====================  ===============================  ===============================
+    ..                     rhs/s    peak [%]    signals     rhs/s    peak [%]    signals
+    DOP853 1e-8            36553    (10.398 kN)             53043    (68.123 kN)
+    DOP853 1e-7            26371    -3.1e-6     2.2e-6      40907    +1.7e-6     4.3e-6
+    DOP853 1e-6            18348    -4.5e-5     3.1e-5      31457    -3.0e-6     2.4e-5
+    DOP853 1e-5            13450    -1.8e-4     1.3e-3      22544    +6.8e-5     2.8e-4
+    DOP853 1e-4            11437    +0.23       1.6e-2      16635    -0.070      4.4e-3
+    RK45 1e-6              16788    +8.7e-6     2.2e-5      28516    -1.0e-4     5.5e-5
+    LSODA 1e-6 (1)         57614    -6.1e-6     6.8e-6
+    BDF 1e-6 (2)           49158    +2.2e-5     2.7e-5
+    ====================  ===============================  ===============================
+
+    (1) steps <= 0.5 ms, the assembly's Jacobian: 8777 solver rhs/s and 350 Jacobians of
+    120 rhs each over the run; (2) the assembly's Jacobian: 13158 solver rhs/s and 258
+    Jacobians.  The stiff modes (-6.6k to -33k rad/s in flange contact) set the explicit
+    methods' steps only below rtol ~1e-5 (the count levels off at ~11k-17k rhs/s); above,
+    the accuracy does, and the implicit methods' Jacobians cost more than the steps they
+    save (scipy rebuilt them 258-350 times in the 0.86 s).  rtol 1e-6 keeps the peak
+    guiding force within 5e-5 % of the 1e-8 solution (the target: 0.01 %) and every signal
+    within 3.1e-5 of its range, for half (2.1 mm) and 0.59 (4.6 mm) of its right-hand
+    sides; 1e-5 still holds the peak but not the signals (1.3e-3).
+
+    ``method = "Radau"``, ``"BDF"`` or ``"LSODA"`` are there for stiffer models (LSODA with
+    ``max_step``: started at the scenario's equilibrium, it otherwise steps over the
+    defect); they take ``jacobian``: ``"assembly"``, the central differences of
+    :meth:`Assembly.jacobian` (the evaluations of the models a column leaves alone reused),
+    or ``"scipy"``, scipy's forward differences.  ``max_step`` [s] bounds the solver's
+    steps.
 
     Returns a ``RunResult``; its ``algorithm_stats`` hold the solver's right-hand sides
     (``rhs_calls``), its Jacobians (``jacobians``), LU decompositions (``lu_decompositions``)
@@ -564,6 +597,10 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
     if method not in METHODS:
         raise ScenarioError(f"monolithic: method '{method}' is not one of "
                             f"{', '.join(METHODS)}")
+    if not (rtol > 0.0 and atol >= 0.0):
+        raise ScenarioError(f"monolithic: rtol {rtol!r} must be > 0 and atol {atol!r} >= 0")
+    if not max_step > 0.0:
+        raise ScenarioError(f"monolithic: max_step {max_step!r} s is not > 0")
     if jacobian not in JACOBIANS:
         raise ScenarioError(f"monolithic: jacobian '{jacobian}' is not one of "
                             f"{', '.join(JACOBIANS)}")
@@ -595,7 +632,7 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
     if method in IMPLICIT_METHODS and jacobian == "assembly":
         options["jac"] = lambda t, y: asm.jacobian(y, t)
     sol = solve_ivp(asm.rhs, (s.start_time, s.stop_time), x0, method=method, t_eval=t_eval,
-                    rtol=rtol, atol=atol, **options)
+                    rtol=rtol, atol=atol, max_step=max_step, **options)
     stops = [(f"{c}.{v} {op} {val:g}", index[c], asm.models[index[c]].output_index(v),
               COMPARISONS[op], val) for c, v, op, val in map(parse_condition, s.stop_when)]
     recorder = CsvRecorder(out_dir / "results.csv", [f"{c}.{v}" for c, v in signals], units)
@@ -632,6 +669,6 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = 1e-8,
         "source": f"{b.source}.{b.calculated}"} for b in asm.bindings}
     stats = {"rhs_calls": int(sol.nfev), "jacobians": int(sol.njev),
              "lu_decompositions": int(sol.nlu), "rhs_total": asm.rhs_calls,
-             "method": method, "rtol": rtol, "atol": atol}
+             "method": method, "rtol": rtol, "atol": atol, "max_step": max_step}
     return RunResult(out_dir / "results.csv", sol.success, error, int(round(done / s.step)),
                      done, wall, s, {}, stop_reason, stats, bound_parameters=bound)

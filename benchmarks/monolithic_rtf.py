@@ -1,19 +1,21 @@
 """CPU cost of the monolithic reference: real-time factor, right-hand side, set-up, Jacobian.
 
     python benchmarks/monolithic_rtf.py [--stop 0.3] [--repeat 3] [--json out.json]
+        [--method M --rtol R --atol A]
     python benchmarks/monolithic_rtf.py --compare before.json after.json
 
 Runs ``railcosim.analysis.monolithic.simulate_monolithic`` (what ``railcosim run
---monolithic`` runs: DOP853, rtol 1e-8, atol 1e-10) on the default scenario
-(``railcosim.cli.DEFAULT_SCENARIO``, the Y32 bogie on the elastic track over the 2.1 mm
-defect at 66.22 m/s) from 0 to ``--stop`` s and prints, as the median of ``--repeat``
-runs in this one process (CPU time, ``time.process_time``):
+--monolithic`` runs; ``--method``, ``--rtol``, ``--atol`` given to it when set, else its
+defaults) on the default scenario (``railcosim.cli.DEFAULT_SCENARIO``, the Y32 bogie on the
+elastic track over the 2.1 mm defect at 66.22 m/s) from 0 to ``--stop`` s and prints, as
+the median of ``--repeat`` runs in this one process (CPU time, ``time.process_time``):
 
 - the whole run's CPU time [s] and its real-time factor, simulated seconds per CPU second;
 - the right-hand sides per simulated second;
 - the CPU time per right-hand side [us] and, from one more run with the models' methods
-  timed, its split into the models' derivatives, their outputs and the rest (the assembly's
-  own work);
+  timed, its split into the models' derivatives, their outputs (per model, with the calls
+  per right-hand side; the recording's calls counted in) and the rest: the assembly's own
+  work, the solver's and the recording's;
 - the set-up (``Assembly.from_scenario``, the models' instantiation) [s] and one
   finite-difference Jacobian (``Assembly.jacobian``, 2 right-hand sides per state) [s], on
   the default scenario and on ``scenarios/messouci_fig4.toml`` (the Messouci coach on two
@@ -51,26 +53,32 @@ def _cpu(fn, repeat: int) -> tuple[float, object]:
 
 class _Timed:
     """Wraps the ``derivatives`` and ``outputs`` of the given model classes with CPU timers
-    (class attributes, restored by :meth:`restore`)."""
+    (class attributes, restored by :meth:`restore`), summed over all and per class."""
 
     def __init__(self, classes):
         self.spent = {"derivatives": 0.0, "outputs": 0.0}
         self.calls = {"derivatives": 0, "outputs": 0}
+        self.per_class: dict = {}
         self._saved = []
         for cls in set(classes):
             for name in ("derivatives", "outputs"):
                 original = getattr(cls, name)
                 self._saved.append((cls, name, cls.__dict__.get(name)))
-                setattr(cls, name, self._wrap(name, original))
+                setattr(cls, name, self._wrap(f"{cls.__name__}.{name}", name, original))
 
-    def _wrap(self, name, original):
+    def _wrap(self, label, name, original):
+        self.per_class[label] = [0.0, 0]
+
         def timed(model, t, x, u):
             t0 = time.process_time()
             try:
                 return original(model, t, x, u)
             finally:
-                self.spent[name] += time.process_time() - t0
+                dt = time.process_time() - t0
+                self.spent[name] += dt
                 self.calls[name] += 1
+                self.per_class[label][0] += dt
+                self.per_class[label][1] += 1
         return timed
 
     def restore(self) -> None:
@@ -85,8 +93,9 @@ def _classes(scenario) -> list[type]:
     return [type(m) for m in Assembly.from_scenario(scenario).models]
 
 
-def run_case(stop: float, repeat: int) -> dict:
-    out: dict = {"stop": stop, "repeat": repeat}
+def run_case(stop: float, repeat: int, options: dict | None = None) -> dict:
+    options = options or {}
+    out: dict = {"stop": stop, "repeat": repeat, "options": options}
     with tempfile.TemporaryDirectory() as tmp:
         def scenario():
             sc = load_scenario(DEFAULT_SCENARIO)
@@ -94,22 +103,26 @@ def run_case(stop: float, repeat: int) -> dict:
             return sc
 
         def run():
-            return simulate_monolithic(scenario(), Path(tmp) / "run")
+            return simulate_monolithic(scenario(), Path(tmp) / "run", **options)
 
         cpu, result = _cpu(run, repeat)
-        n_rhs = result.algorithm_stats["rhs_calls"]
+        # every right-hand side, those of the implicit methods' Jacobians included
+        stats = result.algorithm_stats
+        n_rhs = stats.get("rhs_total", stats["rhs_calls"])
         out.update(run_cpu=cpu, rtf=stop / cpu, rhs_calls=n_rhs, rhs_per_s=n_rhs / stop,
                    us_per_rhs=1e6 * cpu / n_rhs)
         timer = _Timed(_classes(scenario()))
         try:
             t0 = time.process_time()
-            timed = simulate_monolithic(scenario(), Path(tmp) / "timed")
+            timed = simulate_monolithic(scenario(), Path(tmp) / "timed", **options)
             total = time.process_time() - t0
         finally:
             timer.restore()
         # the recording after the solve evaluates outputs too: per right-hand side, both
         # counted over the solver's calls
-        n = timed.algorithm_stats["rhs_calls"]
+        n = timed.algorithm_stats.get("rhs_total", timed.algorithm_stats["rhs_calls"])
+        out["per_model"] = {label: {"us_per_rhs": 1e6 * spent / n, "calls_per_rhs": calls / n}
+                            for label, (spent, calls) in sorted(timer.per_class.items())}
         out.update(us_derivatives=1e6 * timer.spent["derivatives"] / n,
                    us_outputs=1e6 * timer.spent["outputs"] / n,
                    outputs_calls_per_rhs=timer.calls["outputs"] / n,
@@ -132,6 +145,8 @@ ROWS = (
     ("  models' derivatives [us]", lambda r: r["us_derivatives"], "{:.0f}"),
     ("  models' outputs [us]", lambda r: r["us_outputs"], "{:.0f}"),
     ("  outputs calls per rhs", lambda r: r["outputs_calls_per_rhs"], "{:.2f}"),
+    ("  the rest [us] (assembly, solver, recording)",
+     lambda r: r["us_timed_total"] - r["us_derivatives"] - r["us_outputs"], "{:.0f}"),
     ("default: set-up [s]", lambda r: r["default"]["setup_cpu"], "{:.3f}"),
     ("default: one Jacobian [s]", lambda r: r["default"]["jacobian_cpu"], "{:.3f}"),
     ("messouci_fig4: set-up [s]", lambda r: r["messouci_fig4"]["setup_cpu"], "{:.3f}"),
@@ -140,13 +155,19 @@ ROWS = (
 
 
 def table(columns: list[tuple[str, dict]]) -> str:
-    head = f"{'':36}" + "".join(f"{name:>12}" for name, _ in columns)
+    head = f"{'':46}" + "".join(f"{name:>12}" for name, _ in columns)
     lines = [head]
     for label, get, fmt in ROWS:
-        lines.append(f"{label:36}" + "".join(f"{fmt.format(get(r)):>12}" for _, r in columns))
+        lines.append(f"{label:46}" + "".join(f"{fmt.format(get(r)):>12}" for _, r in columns))
+    labels = sorted({k for _, r in columns for k in r.get("per_model", {})})
+    for label in labels:
+        cells = [r.get("per_model", {}).get(label) for _, r in columns]
+        lines.append(f"{'  ' + label + ' [us] (calls/rhs)':46}" + "".join(
+            f"{'-':>12}" if c is None else f"{c['us_per_rhs']:>6.0f} ({c['calls_per_rhs']:.2f})"
+            .rjust(12) for c in cells))
     if len(columns) == 2:
         (_, a), (_, b) = columns
-        lines.append(f"{'speed-up of the run (CPU) [1]':36}{'':12}"
+        lines.append(f"{'speed-up of the run (CPU) [1]':46}{'':12}"
                      f"{a['run_cpu'] / b['run_cpu']:>12.2f}")
     return "\n".join(lines)
 
@@ -156,6 +177,9 @@ def main() -> None:
     parser.add_argument("--stop", type=float, default=0.3, help="simulated time [s]")
     parser.add_argument("--repeat", type=int, default=3, help="runs per figure (median)")
     parser.add_argument("--json", help="write the figures to this file")
+    parser.add_argument("--method", help="the solver (default: simulate_monolithic's)")
+    parser.add_argument("--rtol", type=float, help="its relative tolerance [1]")
+    parser.add_argument("--atol", type=float, help="its absolute tolerance (SI units)")
     parser.add_argument("--compare", nargs=2, metavar=("BEFORE", "AFTER"),
                         help="print two --json files side by side and exit")
     args = parser.parse_args()
@@ -163,7 +187,9 @@ def main() -> None:
         cols = [(Path(p).stem, json.loads(Path(p).read_text())) for p in args.compare]
         print(table(cols))
         return
-    result = run_case(args.stop, args.repeat)
+    options = {k: v for k, v in (("method", args.method), ("rtol", args.rtol),
+                                 ("atol", args.atol)) if v is not None}
+    result = run_case(args.stop, args.repeat, options)
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=1))
     print(table([("this", result)]))

@@ -114,11 +114,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--monolithic", action="store_true",
                    help="reference run: the same models in one ODE, a scipy solver at tight "
-                        "tolerances (rtol 1e-8), no FMUs")
+                        "tolerances (DOP853, rtol 1e-6), no FMUs")
     p.add_argument("--method", default="DOP853",
                    choices=["DOP853", "Radau", "BDF", "LSODA", "RK45"],
                    help="scipy solver of --monolithic (default DOP853; Radau, BDF and LSODA "
                         "are the stiff ones)")
+    p.add_argument("--rtol", type=float, default=None,
+                   help="relative tolerance of --monolithic (default 1e-6; atol = rtol / 100 "
+                        "in SI units; 1e-8 is the reference before issue 13)")
 
     p = sub.add_parser("stability", help="eigenvalues against speed and the linear critical "
                                          "speed of a scenario's assembled models")
@@ -273,7 +276,8 @@ def _run(args) -> int:
             if args.monolithic:
                 from railcosim.analysis.monolithic import simulate_monolithic
 
-                run = simulate_monolithic(scenario, out_dir, method=args.method)
+                tol = {} if args.rtol is None else {"rtol": args.rtol, "atol": args.rtol / 100}
+                run = simulate_monolithic(scenario, out_dir, method=args.method, **tol)
             else:
                 run = simulate(scenario, out_dir, fmu_dir=args.fmu_dir, progress=progress,
                                log=_note)

@@ -215,9 +215,29 @@ def test_an_implicit_method_with_the_assemblys_jacobian_matches_the_exact_soluti
     assert np.max(np.abs(res["m1.x"] - exact[:, 0])) < 1e-6
 
 
-def test_an_unknown_jacobian_is_refused(tmp_path):
+def test_unknown_or_impossible_solver_settings_are_refused(tmp_path):
     import pytest
     from railcosim.master.errors import ScenarioError
 
     with pytest.raises(ScenarioError, match="jacobian 'exact' is not one of assembly, scipy"):
         simulate_monolithic(oscillator(), tmp_path, method="BDF", jacobian="exact")
+    with pytest.raises(ScenarioError, match="rtol -1e-06 must be > 0"):
+        simulate_monolithic(oscillator(), tmp_path, rtol=-1e-6)
+    with pytest.raises(ScenarioError, match="max_step 0.0 s is not > 0"):
+        simulate_monolithic(oscillator(), tmp_path, max_step=0.0)
+
+
+def test_the_reference_is_dop853_at_rtol_1e6_and_the_old_one_stays_selectable(tmp_path):
+    """The default solver and tolerances (analysis/monolithic's docstring says why) and the
+    reference before issue 13, DOP853 at rtol 1e-8, atol 1e-10: on the oscillator both
+    follow the exact solution, the old one more closely and with more right-hand sides."""
+    new = simulate_monolithic(oscillator(), tmp_path / "new")
+    old = simulate_monolithic(oscillator(), tmp_path / "old", rtol=1e-8, atol=1e-10)
+    assert (new.algorithm_stats["method"], new.algorithm_stats["rtol"],
+            new.algorithm_stats["atol"]) == ("DOP853", 1e-6, 1e-8)
+    errors = []
+    for run in (new, old):
+        res = run.results
+        errors.append(np.max(np.abs(res["m1.x"] - exact_solution(M1, M2, res.time)[:, 0])))
+    assert errors[1] < errors[0] < 1e-5
+    assert old.algorithm_stats["rhs_calls"] > new.algorithm_stats["rhs_calls"]
