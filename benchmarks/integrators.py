@@ -2,8 +2,9 @@
 
     python benchmarks/integrators.py [--case defect|startup|both] [--repeat 3]
                                      [--defect-stop 0.3] [--startup-stop 3]
+    python benchmarks/integrators.py --case default [--default-stop 0.6]
 
-Two cases, each run with RK4 at today's internal step and with the linearly implicit
+Each case is run with RK4 at today's internal step and with the linearly implicit
 Rosenbrock-W methods (``fmus/common/integrators.py``) at one internal step per communication
 step (Jacobian of the damping block refreshed every 10 ms), the runs of one repeat
 alternating, after one short warm-up run of each (numba's compile cache, the FMU builds).
@@ -21,17 +22,34 @@ side mean much.
    difference of the time histories of that guiding force and of the leading wheelset's
    lateral displacement from the reference's (``dY hist``, ``dy hist``) and from RK4's
    (``dY rk4``, ``dy rk4``: the integrator's share), relative to their peaks; the trials
-   (doSteps per component) per communication step;
-2. ``startup``: ``scenarios/startup_060EA.toml`` (the 060-EA Co-Co locomotive from
+   (doSteps per component) per communication step.  Also ros34pw2 with one internal step
+   per communication step of 1 ms (``H=1ms``; RK4 cannot take an internal step that long
+   in flange contact, issue 13), the recording interval kept at 1 ms;
+2. ``default`` (``--case default`` only): the same for ``scenarios/y32_defect_2.1mm.toml``,
+   the default scenario, to ``--default-stop`` s;
+3. ``startup``: ``scenarios/startup_060EA.toml`` (the 060-EA Co-Co locomotive from
    standstill, Jacobi at H = 1 ms) to ``--startup-stop`` s: RK4 at 0.1 ms (the scenario's)
-   against ros34pw2 at 1 and 0.5 ms and ros2 at 1 ms.  The reference is RK4 at 0.05 ms (converged:
-   ros34pw2 at 0.1, 0.5 and 1 ms agree with it to 0.1 %, while RK4 at 0.1 ms, at its
-   stability limit near standstill, gives -6.5 kN for +2.9 kN at t = 0.05 s); printed: the
-   largest differences from it of the first axle's tractive force, the speed and the total
-   tractive force, relative to their peaks.
+   against ros34pw2 at 1 and 0.5 ms and ros2 at 1 ms.  The reference is RK4 at 0.05 ms
+   (ros34pw2 at 0.25 ms agrees with it to 1.5e-4 of the total tractive force over 3 s;
+   RK4 at 0.1 ms, at its stability limit near standstill, gives -6.5 kN for +2.9 kN on the
+   first axle at t = 0.05 s); printed: the largest differences from it of the first axle's
+   tractive force, the speed and the total tractive force, relative to their peaks.
 
 The settings measured are the ones in ``CASES`` below; the scenarios' own defaults are not
 changed here.
+
+Measured at 3e3648c (compiled bogie and track kernels; 2 shared cores; CPU s per simulated
+s, peak guiding force against the monolithic reference):
+
+* defect, 0.3 s: rk4 0.25 ms 1.60, -0.018 %; ros34pw2 0.5 ms 1.66, -0.021 % (guiding force
+  history within 4.6e-3 of its peak of RK4's); ros2 0.5 ms 1.41, +1.93 %; ros34pw2 at
+  H = 1 ms 1.14, -0.23 % (x0.71 of today's);
+* default, 0.6 s: rk4 1.64, +0.034 %; ros34pw2 0.5 ms 1.80, +0.034 %; ros34pw2 at H = 1 ms
+  1.21, -0.010 % (x0.74);
+* startup, 3 s: rk4 0.1 ms 1.17; ros34pw2 1 ms 0.63 (x0.54; total tractive force within
+  1.1 % of the reference, speed 3.6e-4); ros34pw2 0.5 ms 0.86 (x0.74; 1.6e-3, 4.4e-5);
+  ros2 1 ms 0.47 but wrong (loads and tractive force collapse; right with
+  solver.jacobian = "mechanical": 1.4e-2).
 """
 
 from __future__ import annotations
@@ -64,6 +82,14 @@ CASES = {
         ("rk4 0.25 ms", {"solver.method": "rk4", "solver.step": 2.5e-4}),
         ("ros34pw2 0.5 ms", {"solver.method": "ros34pw2", "solver.step": 5e-4, **ROS}),
         ("ros2 0.5 ms", {"solver.method": "ros2", "solver.step": 5e-4, **ROS}),
+        ("ros34pw2 H=1ms", {"solver.method": "ros34pw2", "solver.step": 1e-3, **ROS,
+                            "step": 1e-3}),
+    ]),
+    "default": ("scenarios/y32_defect_2.1mm.toml", None, [
+        ("rk4 0.25 ms", {"solver.method": "rk4", "solver.step": 2.5e-4}),
+        ("ros34pw2 0.5 ms", {"solver.method": "ros34pw2", "solver.step": 5e-4, **ROS}),
+        ("ros34pw2 H=1ms", {"solver.method": "ros34pw2", "solver.step": 1e-3, **ROS,
+                            "step": 1e-3}),
     ]),
     "startup": ("scenarios/startup_060EA.toml",
                 ("rk4 0.05 ms", {"solver.method": "rk4", "solver.step": 5e-5}), [
@@ -77,10 +103,17 @@ CASES = {
 
 def scenario_with(path: str, stop: float, solver: dict):
     """The scenario at ``path`` run to ``stop`` [s] with ``solver`` set on every component
-    (a component without states ignores its integrator)."""
+    (a component without states ignores its integrator); its key ``"step"``, if any, is
+    the communication step [s] instead, the recording interval kept (decimation scaled)."""
     sc = load_scenario(ROOT / path)
     sc.simulation.stop_time = stop
     sc.simulation.solver_step = None
+    solver = dict(solver)
+    step = solver.pop("step", None)
+    if step is not None:
+        record = sc.simulation.step * sc.output.decimation
+        sc.simulation.step = step
+        sc.output.decimation = max(1, round(record / step))
     for comp in sc.components:
         comp.parameters.update(solver)
     return sc
@@ -167,13 +200,17 @@ def measure(case: str, stop: float, repeat: int) -> None:
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--case", choices=("defect", "startup", "both"), default="both")
+    ap.add_argument("--case", choices=("defect", "default", "startup", "both"),
+                    default="both", help="both: defect and startup")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--defect-stop", type=float, default=0.3, help="[s]")
     ap.add_argument("--startup-stop", type=float, default=3.0, help="[s]")
+    ap.add_argument("--default-stop", type=float, default=0.6, help="[s]")
     args = ap.parse_args(argv)
     if args.case in ("defect", "both"):
         measure("defect", args.defect_stop, args.repeat)
+    if args.case == "default":
+        measure("default", args.default_stop, args.repeat)
     if args.case in ("startup", "both"):
         measure("startup", args.startup_stop, args.repeat)
 
