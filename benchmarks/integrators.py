@@ -38,8 +38,8 @@ side mean much.
 The settings measured are the ones in ``CASES`` below; the scenarios' own defaults are not
 changed here.
 
-Measured at 3e3648c (compiled bogie and track kernels; 2 shared cores; CPU s per simulated
-s, peak guiding force against the monolithic reference):
+Measured at eb477ca (start-up: b3f1acf), compiled bogie and track kernels, 2 shared cores;
+CPU s per simulated s, peak guiding force against the monolithic reference:
 
 * defect, 0.3 s: rk4 0.25 ms 1.60, -0.018 %; ros34pw2 0.5 ms 1.66, -0.021 % (guiding force
   history within 4.6e-3 of its peak of RK4's); ros2 0.5 ms 1.41, +1.93 %; ros34pw2 at
