@@ -82,8 +82,14 @@ def test_compiled_matches_interpreted(tmp_path):
     """Compiled (this process) and interpreted (a subprocess with RAILCOSIM_NUMBA=0) agree
     to 1e-12 on every case."""
     env = {**os.environ, "RAILCOSIM_NUMBA": "0"}
-    subprocess.run([sys.executable, str(GENERATOR), str(tmp_path), "--points", str(DATA)],
-                   check=True, env=env, capture_output=True, text=True)
+    script = ("import runpy, sys\n"
+              "from railcosim.fmus.common.kernels import COMPILED\n"
+              "assert not COMPILED, 'RAILCOSIM_NUMBA=0 left the kernels compiled'\n"
+              f"sys.argv = ['gen', {str(tmp_path)!r}, '--points', {str(DATA)!r}]\n"
+              f"runpy.run_path({str(GENERATOR)!r}, run_name='__main__')\n")
+    run = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
+                         text=True)
+    assert run.returncode == 0, run.stderr
     for stem, case in CASES:
         interpreted = np.load(tmp_path / f"carbody_reference_{stem}.npz")
         compiled = _evaluate(stem, case, _reference(stem))
