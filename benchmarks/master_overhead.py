@@ -65,22 +65,27 @@ class CallClock(Observer):
         for n, comp in exchange.components.items():
             gets = comp.batch([self.system.variable(n, v).vr for v in exchange.read_names[n]])
             puts = comp.batch([self.system.variable(n, v).vr for v in exchange.write_inputs[n]])
-            saved = comp.get_state()
-            comp.get(puts)                       # the inputs as they are, set again below
-            cost = {}
+            self.costs[n] = self._costs(comp, gets, puts)
 
-            def timed(key, call):
-                c0 = time.process_time()
-                for _ in range(self.calls):
-                    call()
-                cost[key] = (time.process_time() - c0) / self.calls
+    def _costs(self, comp, gets, puts) -> dict[str, float]:
+        """CPU time [s] of one get of ``gets``, one put of ``puts`` (the inputs as they
+        are), one state save + free and one restore of ``comp``; the state kept."""
+        saved = comp.get_state()
+        comp.get(puts)                           # the inputs as they are, set again below
+        cost = {}
 
-            timed(f"get {gets.size}", lambda: comp.get(gets))
-            timed(f"put {puts.size}", lambda: comp.put(puts))
-            timed("get+free state", lambda: comp.free_state(comp.get_state()))
-            timed("set state", lambda: comp.set_state(saved))
-            comp.free_state(saved)
-            self.costs[n] = cost
+        def timed(key, call):
+            c0 = time.process_time()
+            for _ in range(self.calls):
+                call()
+            cost[key] = (time.process_time() - c0) / self.calls
+
+        timed(f"get {gets.size}", lambda: comp.get(gets))
+        timed(f"put {puts.size}", lambda: comp.put(puts))
+        timed("get+free state", lambda: comp.free_state(comp.get_state()))
+        timed("set state", lambda: comp.set_state(saved))
+        comp.free_state(saved)
+        return cost
 
 
 class StepClock(Observer):

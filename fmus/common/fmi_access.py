@@ -1,7 +1,8 @@
 """The Python half of the fast Real get and set of railcosim's FMI export layer.
 
 railcosim's FMI 2.0 layer (master/fmi2_export/railcosim_fmi2.c) asks a slave, once for each
-set of value references a host gets or sets, for a *fast access*:
+set of value references a host gets or sets repeatedly (at its second call, while the layer
+still holds it among the 16 sets it keeps per instance), for a *fast access*:
 ``slave._rcs_real_access(setting, vrs)`` returns ``(call, address, n)`` or None.  ``call``
 takes no argument; ``address`` is that of ``n`` float64 [SI unit of each variable] that the
 answer keeps alive.  A get (``fmi2GetReal``) is then ``call()``, which fills the doubles with
