@@ -214,6 +214,35 @@ def test_a_corrupt_cache_recompiles_and_is_rewritten(tmp_path):
     assert again["compiled"] == 0 and again["value"] == good["value"]
 
 
+SIGNATURES = """
+import importlib, json, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+callee = importlib.import_module(sys.argv[2] + ".demo.callee")
+floats, ints = callee.g(np.array([0.5, 1.5, 2.5])), callee.g(np.array([1, 2, 3]))
+stats = importlib.import_module(sys.argv[2] + ".common.kernels").cache_stats()
+print(json.dumps({"values": floats.tolist() + ints.tolist(), **stats}))
+"""
+
+
+def test_an_index_pointing_at_another_signatures_data_recompiles(tmp_path):
+    """Two processes saving two signatures of one kernel at once can leave the index
+    pointing at the other one's data file (numba's index is read, updated and written):
+    the data file's own key is checked."""
+    cache = tmp_path / "cache"
+    env = _env(RAILCOSIM_CACHE_DIR=cache)
+    one = _tree(tmp_path / "one", "rcs_demo_1111")
+    good = json.loads(_python(SIGNATURES, *one, env=env))
+    assert good["compiled"] == 2
+    first, second = sorted(p for p in _files(cache) if p.name.startswith("callee.g-"))[:2]
+    assert first.suffix == second.suffix == ".nbc"
+    a, b = first.read_bytes(), second.read_bytes()
+    first.write_bytes(b)
+    second.write_bytes(a)
+    swapped = json.loads(_python(SIGNATURES, *one, env=env))
+    assert swapped["values"] == good["values"] and swapped["compiled"] == 2
+
+
 def test_an_unusable_cache_folder_still_runs_the_kernels(tmp_path):
     blocker = tmp_path / "a_file"
     blocker.write_text("not a folder")

@@ -63,7 +63,7 @@ KERNELS: list = []
 TREE = Path(__file__).resolve().parent.parent
 
 #: Version of this cache's data-file layout (part of every data file).
-_LAYOUT = "railcosim-kernel-cache-1"
+_LAYOUT = "railcosim-kernel-cache-2"
 
 
 def kernel(function=None, **options):
@@ -315,13 +315,24 @@ if COMPILED:
                 return {}
             return overloads if stamp == self._source_stamp else {}
 
+        def save(self, key, data):
+            # the key goes into the data file too: two processes saving two signatures of
+            # one kernel at once can leave the index pointing at the other's data file
+            super().save(key, (key, data))
+
+        def load(self, key):
+            found = super().load(key)
+            if found is None or found[0] != key:
+                return None
+            return found[1]
+
         def _load_data(self, name):
             with open(self._data_path(name), "rb") as f:
-                data, rename = self._undump(f.read())
+                (key, data), rename = self._undump(f.read())
             fndesc = data[1]
             if getattr(fndesc, "modname", None) is not None:
                 fndesc.modname = rename(fndesc.modname)
-            return data
+            return key, data
 
     class _TreeCache(_caching.FunctionCache):
         """numba's per-function cache with the content-keyed locator; never raises."""
