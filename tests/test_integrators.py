@@ -29,6 +29,7 @@ from railcosim.fmus.common.integrators import (
 from railcosim.master import load_scenario, simulate
 from railcosim.master.scenario import find_scenario
 from railcosim.master.component import Component, description_for
+from railcosim.master.errors import ComponentError
 
 _R = np.array([[np.cos(0.4), -np.sin(0.4)], [np.sin(0.4), np.cos(0.4)]])
 K = _R @ np.diag([(2 * np.pi * 5.0) ** 2, 1e6]) @ _R.T     #: [1/s^2] stiffness per mass
@@ -281,3 +282,22 @@ def test_defect_scenario_peak_guiding_force(tmp_path, fmu_dir):
                                                 res["bogie.axle1.right.guiding_force"])))
     assert peaks["rk4"] > 1e4           # flange contact: the hard case
     assert abs(peaks["ros34pw2"] / peaks["rk4"] - 1.0) < 2e-3, peaks
+
+
+@pytest.mark.parametrize(("name", "value", "words"), [
+    ("solver.jacobian_interval", -0.01, ("allowed range", "[0, 1000] s")),
+    ("solver.jacobian", "exact", ("'damping'", "'mechanical'", "'full'")),
+    ("solver.method", "ros3", ("'rk4'", "'ros2'", "'ros34pw2'")),
+])
+def test_bad_solver_parameter_names_itself_and_its_range(fmu_paths, name, value, words):
+    comp = Component(f"bad_{name}", description_for(fmu_paths["Y32Bogie"]))
+    try:
+        comp.instantiate(0.0)
+        comp.set_parameters({name: value})
+        with pytest.raises(ComponentError):
+            comp.exit_initialization()
+    finally:
+        comp.close()
+    errors = [m for m in comp.messages if m.startswith("[ERROR]")]
+    assert errors and name in errors[0] and repr(value) in errors[0], comp.messages
+    assert all(w in errors[0] for w in words), errors[0]
