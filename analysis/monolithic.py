@@ -8,8 +8,16 @@ outputs are computed in an order found from their declared direct feed-through
 reads, so that every chain of direct feedthrough settles (as the master's initial exchange
 does) with the fewest evaluations (on the default scenario bogie, track, bogie); an algebraic
 loop falls back to as many rounds over the scenario's order as there are components.  The
-result is one state vector, one ``rhs(t, x)`` and the equilibrium ``x0``; its linearisation is
-``railcosim.analysis.stability``.
+order is made once into fixed programs of evaluations and index copies (``_LeanPlan``), so
+that a right-hand side costs the models' calls and little else (the assembly's own work
+about 5 us on the default scenario).  The result is one state vector, one ``rhs(t, x)`` and
+the equilibrium ``x0``; its linearisation is ``railcosim.analysis.stability``.
+
+The reference run (:func:`simulate_monolithic`, ``railcosim run --monolithic``) solves it
+with DOP853 at rtol 1e-6, atol 1e-8 (until issue 13: rtol 1e-8, atol 1e-10, still
+selectable): the peak guiding force of both Y32 defect cases within 5e-5 % of the 1e-8
+solution and every recorded signal within 3.1e-5 of its range for 0.50-0.59 of the
+right-hand sides; the implicit methods lose to their Jacobians (the table in its docstring).
 
 The parameter bindings are the master's (``railcosim.master.system.parameter_bindings``):
 a parameter of a model that a connected model computes (``Model.calculated_parameters``,
@@ -554,19 +562,26 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
     DOP853 1e-5            13450    -1.8e-4     1.3e-3      22544    +6.8e-5     2.8e-4
     DOP853 1e-4            11437    +0.23       1.6e-2      16635    -0.070      4.4e-3
     RK45 1e-6              16788    +8.7e-6     2.2e-5      28516    -1.0e-4     5.5e-5
-    LSODA 1e-6 (1)         57614    -6.1e-6     6.8e-6
-    BDF 1e-6 (2)           49158    +2.2e-5     2.7e-5
+    LSODA 1e-6 (1)         57614    -6.1e-6     6.8e-6     108888    -1.2e-5     1.1e-4
+    BDF 1e-6               49158    +2.2e-5     2.7e-5      42164    -9.3e-4     1.2e-4
+    BDF 1e-6 (2)           31688    +1.6e-5     2.9e-5      32423    -6.1e-4     1.2e-4
+    Radau 1e-6             41591    +4.9e-6     1.9e-6      89313    -3.7e-6     1.9e-6
+    Radau 1e-5             26456    +4.9e-5     1.1e-5      66613    -3.0e-5     2.6e-5
     ====================  ===============================  ===============================
 
-    (1) steps <= 0.5 ms, the assembly's Jacobian: 8777 solver rhs/s and 350 Jacobians of
-    120 rhs each over the run; (2) the assembly's Jacobian: 13158 solver rhs/s and 258
-    Jacobians.  The stiff modes (-6.6k to -33k rad/s in flange contact) set the explicit
-    methods' steps only below rtol ~1e-5 (the count levels off at ~11k-17k rhs/s); above,
-    the accuracy does, and the implicit methods' Jacobians cost more than the steps they
-    save (scipy rebuilt them 258-350 times in the 0.86 s).  rtol 1e-6 keeps the peak
-    guiding force within 5e-5 % of the 1e-8 solution (the target: 0.01 %) and every signal
-    within 3.1e-5 of its range, for half (2.1 mm) and 0.59 (4.6 mm) of its right-hand
-    sides; 1e-5 still holds the peak but not the signals (1.3e-3).
+    The implicit methods with the assembly's Jacobian unless (2): scipy's forward
+    differences; (1) with steps <= 0.5 ms.  Of their right-hand sides most are the
+    Jacobians' (BDF 1e-6 on the 2.1 mm case: 13158 per s for the solver and 258 Jacobians
+    of 120 each in the 0.86 s; Radau 1e-5: 8316 and 130): scipy rebuilt them 128-650 times in the
+    0.86 s, and in flange contact (4.6 mm) even the solver's own count is above DOP853's
+    (Radau 1e-6 47731 rhs/s, BDF 23048).  The stiff modes (-6.6k to -33k rad/s in flange
+    contact) set the explicit methods' steps only below rtol ~1e-5 (the count levels off
+    at 11k-17k rhs/s); above, the accuracy does.  rtol 1e-6 keeps the peak guiding force
+    within 5e-5 % of the 1e-8 solution (the target: 0.01 %) and every signal within 3.1e-5
+    of its range, for half (2.1 mm) and 0.59 (4.6 mm) of its right-hand sides; 1e-5 still
+    holds the peak but not the signals (1.3e-3).  On the default scenario's own 0.3 s
+    (``python benchmarks/monolithic_rtf.py``, compiled bogie and track kernels, alternately):
+    7721 -> 4349 right-hand sides, real-time factor 0.39 -> 0.59-0.68.
 
     ``method = "Radau"``, ``"BDF"`` or ``"LSODA"`` are there for stiffer models (LSODA with
     ``max_step``: started at the scenario's equilibrium, it otherwise steps over the
