@@ -2,7 +2,7 @@
 beside interpreted ones.
 
     python benchmarks/carbody_derivatives.py [--number N] [--repeat R] [--runs K]
-                                             [--baseline PYTHON]
+                                             [--baseline PYTHON] [--share STOP]
 
 Builds each car body from the build registry (``master/build.py``) with the parameters of
 its scenario: the 060-EA of ``scenarios/startup_060EA.toml`` (traction controller in
@@ -23,6 +23,14 @@ each mode [us] and the ratio interpreted / compiled.  ``--baseline PYTHON`` adds
 column, the same runs by another interpreter (e.g. ``/tmp/wt/.venv/bin/python`` of a
 worktree of an older commit with its own editable install: that checkout's code, timed by
 this script), and its ratio to compiled.
+
+``--share STOP`` measures instead the car body's share of a co-simulation: the first STOP
+simulated seconds of ``scenarios/startup_060EA.toml`` (the FMUs run in the process), after
+a 2 ms run that builds, instantiates and compiles or loads everything (uncounted); the car
+body's ``derivatives`` and ``outputs`` are wrapped to add up their CPU time and calls.
+Printed per mode (medians of the runs): the run's CPU [s] (less the wrappers' own cost,
+measured on an empty call), the car body's CPU [s] and share, and its CPU per call in the
+run [us].
 """
 
 from __future__ import annotations
@@ -108,12 +116,76 @@ def child(number: int, repeat: int) -> dict:
     return result
 
 
-def measure(mode: str, number: int, repeat: int, python: str = sys.executable) -> dict:
+def share_child(stop: float) -> dict:
+    """The car body's CPU in the first ``stop`` s of the 060-EA start-up, in this process."""
+    import tempfile
+
+    from railcosim.fmus.common.kernels import COMPILED
+    from railcosim.master import load_scenario, simulate
+
+    def run(stop_time: float) -> float:
+        sc = load_scenario(str(ROOT / "scenarios" / "startup_060EA.toml"))
+        sc.simulation.stop_time = stop_time
+        sc.output.decimation = 10**9          # only the first and the last row
+        sc.output.plots = []
+        c0 = time.process_time()
+        result = simulate(sc, tempfile.mkdtemp(prefix="railcosim_carbody_"))
+        if not result.completed:
+            raise SystemExit(f"error: the run stopped: {result.error or result.stop_reason}")
+        return time.process_time() - c0
+
+    run(2e-3)                                 # build, instantiate, compile or load
+    # the car body class of the FMU's own copy of fmus/ (imported by the first run; later
+    # instances reuse it)
+    classes = {id(m.CarBodyModel): m.CarBodyModel for name, m in list(sys.modules.items())
+               if name.endswith("locomotive.model") and hasattr(m, "CarBodyModel")}
+    totals = {"derivatives": [0, 0.0], "outputs": [0, 0.0]}
+    clock = time.process_time
+
+    def wrap(function, total):
+        def wrapped(self, t, x, u):
+            c0 = clock()
+            y = function(self, t, x, u)
+            total[1] += clock() - c0
+            total[0] += 1
+            return y
+        return wrapped
+
+    for cls in classes.values():
+        for name, total in totals.items():
+            setattr(cls, name, wrap(getattr(cls, name), total))
+
+    def empty(self, t, x, u):
+        return None
+
+    idle = wrap(empty, [0, 0.0])
+    c0 = clock()
+    for _ in range(100000):
+        idle(None, 0.0, None, None)
+    wrapped_call = (clock() - c0) / 100000
+    c0 = clock()
+    for _ in range(100000):
+        empty(None, 0.0, None, None)
+    overhead = wrapped_call - (clock() - c0) / 100000     # the wrapper's own cost per call
+    cpu = run(stop)
+    calls = sum(n for n, _ in totals.values())
+    cpu -= calls * overhead
+    body = sum(c for _, c in totals.values())
+    out = {"compiled": COMPILED, "run_cpu": cpu, "carbody_cpu": body, "share": body / cpu}
+    for name, (n, c) in totals.items():
+        out[f"{name}_calls"] = n
+        out[f"{name}_us_per_call"] = c / max(n, 1) * 1e6
+    return out
+
+
+def measure(mode: str, number: int, repeat: int, python: str = sys.executable,
+            share: float | None = None) -> dict:
     """One run in a fresh interpreter: ``mode`` compiled, interpreted or baseline (the
-    interpreter ``python``, its default mode)."""
+    interpreter ``python``, its default mode); with ``share`` the co-simulation's."""
     env = dict(os.environ, RAILCOSIM_NUMBA="0" if mode == "interpreted" else "1")
-    out = subprocess.run([python, __file__, "--child", "--number", str(number),
-                          "--repeat", str(repeat)], env=env, capture_output=True, text=True)
+    what = ["--share-child", str(share)] if share else ["--child", "--number", str(number),
+                                                        "--repeat", str(repeat)]
+    out = subprocess.run([python, __file__, *what], env=env, capture_output=True, text=True)
     if out.returncode:
         raise SystemExit(f"error: the {mode} run failed: {out.stderr.strip()[-2000:]}")
     data = json.loads(out.stdout.strip().splitlines()[-1])
@@ -129,17 +201,33 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--runs", type=int, default=3, help="fresh interpreters per mode")
     ap.add_argument("--baseline", metavar="PYTHON",
                     help="also time the railcosim this interpreter imports")
+    ap.add_argument("--share", type=float, metavar="STOP",
+                    help="the car body's share of STOP s of the 060-EA start-up instead")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--share-child", type=float, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
         print(json.dumps(child(args.number, args.repeat)))
+        return 0
+    if args.share_child:
+        print(json.dumps(share_child(args.share_child)))
         return 0
     modes = MODES + (("baseline",) if args.baseline else ())
     runs: dict[str, list[dict]] = {m: [] for m in modes}
     for _ in range(args.runs):
         for mode in modes:                    # alternately: the same machine load
             python = args.baseline if mode == "baseline" else sys.executable
-            runs[mode].append(measure(mode, args.number, args.repeat, python))
+            runs[mode].append(measure(mode, args.number, args.repeat, python, args.share))
+    if args.share:
+        print(f"060-EA start-up, {args.share:g} s simulated: medians of {args.runs} runs "
+              "per mode (CPU)")
+        for mode in modes:
+            med = {k: statistics.median(r[k] for r in runs[mode]) for k in runs[mode][0]}
+            print(f"  {mode:<12} run {med['run_cpu']:6.2f} s, car body {med['carbody_cpu']:5.3f}"
+                  f" s = {100 * med['share']:4.1f} %; {med['derivatives_calls']:.0f} "
+                  f"derivatives at {med['derivatives_us_per_call']:.2f} us, "
+                  f"{med['outputs_calls']:.0f} outputs at {med['outputs_us_per_call']:.2f} us")
+        return 0
     print(f"car body CPU time per call [us], median of {args.runs} runs per mode "
           f"(each the median of {args.repeat} x {args.number} calls)")
     head = f"{'point/call':<30} {'compiled':>10} {'interpreted':>12} {'ratio':>7}"
