@@ -35,6 +35,7 @@ from typing import Callable, Union
 
 import numpy as np
 
+from railcosim.fmus.common.model import Model
 from railcosim.master import build
 from railcosim.master.errors import ScenarioError
 from railcosim.master.algorithms import SOLVER_PARAMETER_NAMES
@@ -234,13 +235,19 @@ class Assembly:
             return self._run_lean(lean, lean.full_program, t, x)
         return self._settle(t, x, full=True)
 
-    def settled_inputs(self, t: float, x: np.ndarray) -> list[np.ndarray]:
-        """Every model's settled inputs at (t, x), as :meth:`rhs` computes them (its
-        evaluations only: outputs no connection reads are not evaluated at them)."""
+    def end_step(self, t: float, x: np.ndarray) -> None:
+        """Advance the models' discrete states to the accepted point (t [s], x): each
+        model's ``Model.end_step`` at its settled inputs, for the models that have one
+        (those without are left alone, and so are the evaluations only their inputs need)."""
         lean = self._lean() if self.__dict__.get("_memo") is None else None
         if lean is not None:
-            return self._run_lean(lean, lean.rhs_program, t, x)[0]
-        return self._settle(t, x, full=False)[0]
+            us, _ = self._run_lean(lean, lean.step_program, t, x)
+            for i in lean.stepping:
+                self.models[i].end_step(t, x[self.slices[i]], us[i])
+            return
+        us, _ = self._settle(t, x, full=False)
+        for m, sl, u in zip(self.models, self.slices, us):
+            m.end_step(t, x[sl], u)
 
     def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
         """dx/dt at (t [s], x): every model's derivatives at its settled inputs."""
@@ -331,10 +338,10 @@ class Assembly:
         return plan
 
     def _lean(self) -> "_LeanPlan | None":
-        """The evaluation order of :meth:`_plan` as two fixed programs (right-hand side and
-        every output settled), kept while the models, the order, the links and the driven
-        inputs stay those it was made from (checked by identity and equality, no key built
-        per call); None for an algebraic loop."""
+        """The evaluation order of :meth:`_plan` as fixed programs (right-hand side, every
+        output settled, the discrete states' inputs settled), kept while the models, the
+        order, the links and the driven inputs stay those it was made from (checked by
+        identity and equality, no key built per call); None for an algebraic loop."""
         lean = self.__dict__.get("_lean_cache")
         models = self.models
         if (lean is not None and lean.links is self.links and lean.n_links == len(self.links)
@@ -469,12 +476,14 @@ class Assembly:
 
 
 class _LeanPlan:
-    """:meth:`Assembly._plan` compiled into two programs of operations ``(model, its state
+    """:meth:`Assembly._plan` compiled into programs of operations ``(model, its state
     slice, links to apply before, driven inputs, evaluate its outputs?)``: ``rhs_program``
     (the plan's steps, then the links into every model from evaluations made after its
-    last) and ``full_program`` (steps and finals).  A link is applied only when its source
-    has been evaluated since it was last applied to that target (the same numbers as
-    applying every link at every step: the outputs of an evaluation do not change).
+    last), ``full_program`` (steps and finals) and ``step_program`` (the steps the inputs of
+    the models with a discrete state, ``stepping``, need: :func:`_needed`).  A link is
+    applied only when its source has been evaluated since it was last applied to that
+    target (the same numbers as applying every link at every step: the outputs of an
+    evaluation do not change).
     ``plan`` is the plan, or None for an algebraic loop; the rest is what it was made
     from."""
 
@@ -490,6 +499,13 @@ class _LeanPlan:
         self.states = [(i, sl) for i, sl in enumerate(asm.slices) if sl.stop > sl.start]
         self.rhs_program = self._program(asm, incoming, [i for i, _ in steps], asm.order)
         self.full_program = self._program(asm, incoming, [i for i, _ in steps + finals], [])
+        # the models with a discrete state (their own end_step) and the evaluations their
+        # settled inputs need
+        self.stepping = [i for i, m in enumerate(asm.models)
+                         if type(m).end_step is not Model.end_step]
+        self.step_program = self._program(
+            asm, incoming, _needed(incoming, [i for i, _ in steps], self.stepping),
+            self.stepping)
 
     def _program(self, asm: Assembly, incoming, evaluations: list[int], tail: list[int]):
         evaluated: dict[int, int] = {}          # model -> position of its latest evaluation
@@ -513,6 +529,25 @@ class _LeanPlan:
             if links or driven:
                 program.append((i, asm.slices[i], links, driven, False))
         return tuple(program)
+
+
+def _needed(incoming, evaluations: list[int], targets: list[int]) -> list[int]:
+    """The evaluations (model indices, in order) of ``evaluations`` that the inputs of
+    ``targets`` after the last one depend on: each target's sources' last evaluations, and
+    recursively the last evaluations before each of those of its own sources.  Run alone
+    they give these inputs the same values as the whole list."""
+    def last_before(s: int, p: int):
+        return next((q for q in range(p - 1, -1, -1) if evaluations[q] == s), None)
+
+    todo = [last_before(s, len(evaluations)) for d in targets for _, s, _ in incoming[d]]
+    keep: set[int] = set()
+    while todo:
+        q = todo.pop()
+        if q is None or q in keep:
+            continue
+        keep.add(q)
+        todo.extend(last_before(s, q) for _, s, _ in incoming[evaluations[q]])
+    return [evaluations[q] for q in sorted(keep)]
 
 
 def _selector(index: np.ndarray):
@@ -656,14 +691,12 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
     try:
         for j, t in enumerate(sol.t):
             x = sol.y[:, j]
-            if j in recorded:
-                us, ys = asm.inputs_outputs(t, x)
-            else:   # the discrete states need the settled inputs only
-                us = asm.settled_inputs(t, x)
+            if j not in recorded:   # the discrete states need their models' inputs only
+                asm.end_step(t, x)
+                continue
+            us, ys = asm.inputs_outputs(t, x)
             for m, sl, u in zip(asm.models, asm.slices, us):
                 m.end_step(t, x[sl], u)
-            if j not in recorded:
-                continue
             for i, pos, idx in picks:
                 row[pos] = ys[i][idx]
             recorder.record(t, row)

@@ -241,3 +241,29 @@ def test_the_reference_is_dop853_at_rtol_1e6_and_the_old_one_stays_selectable(tm
         errors.append(np.max(np.abs(res["m1.x"] - exact_solution(M1, M2, res.time)[:, 0])))
     assert errors[1] < errors[0] < 1e-5
     assert old.algorithm_stats["rhs_calls"] > new.algorithm_stats["rhs_calls"]
+
+
+def test_end_step_settles_only_the_inputs_of_the_models_with_a_discrete_state():
+    """Assembly.end_step advances the bogie's sliding mean as its end_step at the settled
+    inputs of inputs_outputs does, with the evaluations its inputs need (bogie for the
+    track's speed and position, track for the rails: not the bogie again for the track's
+    forces, the track having no discrete state)."""
+    a, b = _default(), _default()
+    rng = np.random.default_rng(1)
+    x0 = a.initial_state()
+    for k, t in enumerate((0.0, 0.01, 0.02)):
+        x = x0 + 1e-4 * k * rng.standard_normal(a.n_states)
+        counted = _Counted(a)
+        a.end_step(t, x)
+        assert counted.calls == {"bogie": 1, "track": 1}
+        us, _ = b.inputs_outputs(t, x)
+        for m, sl, u in zip(b.models, b.slices, us):
+            m.end_step(t, x[sl], u)
+    for ma, mb in zip(a.models, b.models):
+        sa, sb = ma.discrete_state(), mb.discrete_state()
+        assert (sa is None) == (sb is None)
+        if sa is not None:
+            assert sa["position"] == sb["position"]
+            for key in sa["y_over_q_mean"]:
+                assert np.array_equal(np.asarray(sa["y_over_q_mean"][key]),
+                                      np.asarray(sb["y_over_q_mean"][key]))
