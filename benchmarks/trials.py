@@ -73,7 +73,20 @@ VARIANTS = {
     "default correction": {"criterion": "correction"},
     "default rtol 1e-5": {"rtol": 1e-5},
     "default rtol 1e-4": {"rtol": 1e-4},
+    "effect 1e-6": {"criterion": "effect", "effect_rtol": 1e-6},
+    "effect 1e-5": {"criterion": "effect", "effect_rtol": 1e-5},
+    "effect 1e-4": {"criterion": "effect", "effect_rtol": 1e-4},
+    "effect 1e-3": {"criterion": "effect", "effect_rtol": 1e-3},
+    "effect 1e-2": {"criterion": "effect", "effect_rtol": 1e-2},
+    "effect 3e-2": {"criterion": "effect", "effect_rtol": 3e-2},
+    "effect 1e-1": {"criterion": "effect", "effect_rtol": 1e-1},
+    "effect 1e-4 linear": {"criterion": "effect", "effect_rtol": 1e-4, "predictor_order": 1},
+    "effect 1e-3 linear": {"criterion": "effect", "effect_rtol": 1e-3, "predictor_order": 1},
+    "effect 1e-3 cubic": {"criterion": "effect", "effect_rtol": 1e-3, "predictor_order": 3},
 }
+#: phases of the runs [s]: before the defect, the defect on the tread (2.1 mm: all of it),
+#: flange contact of the 4.6 mm case, its limit cycle after the defect
+PHASES = ((0.0, 0.1), (0.1, 0.35), (0.35, 0.6), (0.6, float("inf")))
 
 
 #: a folder of prebuilt FMUs to run instead of building them from the working tree
@@ -94,7 +107,7 @@ def scenario(case: str, stop: float):
 
 def peak(results: Results) -> float:
     """Peak guiding force of the leading wheelset at the recorded points [N]."""
-    return float(np.max(np.maximum(results[GUIDING[0]], results[GUIDING[1]])))
+    return float(np.max(guiding(results)))
 
 
 def reference(case: str, stop: float, out: Path) -> Results:
@@ -112,6 +125,24 @@ def lateral_error(results: Results, ref: Results) -> float:
     reference's, relative to the reference's largest value [1] (as in docs/coupling.md)."""
     y_ref = np.interp(results.time, ref.time, ref[LATERAL])
     return float(np.max(np.abs(results[LATERAL] - y_ref)) / np.max(np.abs(ref[LATERAL])))
+
+
+def history_errors(results: Results, ref: Results) -> dict:
+    """Largest and RMS differences of the time histories to the reference's, at the
+    recorded points: the leading wheelset's guiding force (the larger of its two wheels')
+    [N] and its lateral displacement [m]."""
+    out = {}
+    for key, a, b in (("guiding_N", guiding(results), guiding(ref)),
+                      ("lateral_m", results[LATERAL], ref[LATERAL])):
+        d = a - np.interp(results.time, ref.time, b)
+        out[f"{key}_max"] = float(np.max(np.abs(d)))
+        out[f"{key}_rms"] = float(np.sqrt(np.mean(d ** 2)))
+    return out
+
+
+def guiding(results: Results) -> np.ndarray:
+    """The leading wheelset's guiding force, the larger of its two wheels' [N]."""
+    return np.maximum(results[GUIDING[0]], results[GUIDING[1]])
 
 
 def run_variant(case: str, stop: float, options: dict, out: Path,
@@ -132,7 +163,11 @@ def run_variant(case: str, stop: float, options: dict, out: Path,
         raise RuntimeError(f"{case} {options}: {execution.error or execution.stop_reason}")
     alg = execution.algorithm
     trials = np.array(alg.step_trials)
+    times = np.array(alg.step_times)
     errors = np.array(alg.predictor_errors)
+    phases = {f"{a:g}-{min(b, stop):g}": float(trials[(times >= a) & (times < b)].mean())
+              for a, b in PHASES if a < stop}
+    res = Results.from_csv(recording.path)
     return {"cpu_s": cpu, "trials_per_step": float(trials.mean()),
             "median_trials": float(np.median(trials)),
             "histogram": {int(k): int(v) for k, v in zip(*np.unique(trials,
@@ -141,8 +176,10 @@ def run_variant(case: str, stop: float, options: dict, out: Path,
             "predictor_error_median": float(np.median(errors)),
             "predictor_error_p90": float(np.percentile(errors, 90)),
             "predictor_within_tol": float(np.mean(errors <= 1.0)),
-            "peak_N": peak(res := Results.from_csv(recording.path)),
-            "lateral_error": lateral_error(res, ref) if ref is not None else float("nan")}
+            "phase_trials_per_step": phases,
+            "peak_N": peak(res),
+            "lateral_error": lateral_error(res, ref) if ref is not None else float("nan"),
+            **(history_errors(res, ref) if ref is not None else {})}
 
 
 def main() -> None:
@@ -194,6 +231,13 @@ def main() -> None:
                   f"{100 * r['predictor_within_tol']:6.1f}% {r['peak_N'] / 1e3:9.3f} "
                   f"{r['peak_vs_monolithic_percent']:+7.3f}% {r['lateral_error']:8.2e} "
                   f"{r['cpu_s']:7.2f}  {hist}")
+        print(f"{'variant':<18} trials/step by phase [s]; guiding force vs mono max / RMS "
+              "[N]; lateral vs mono max / RMS [m]")
+        for v in variants:
+            r = runs[v][-1]
+            ph = " ".join(f"{k}: {x:.2f}" for k, x in r["phase_trials_per_step"].items())
+            print(f"{v:<18} {ph};  {r['guiding_N_max']:.1f} / {r['guiding_N_rms']:.2f};  "
+                  f"{r['lateral_m_max']:.3e} / {r['lateral_m_rms']:.3e}")
             table.append({"case": case, "variant": v, "options": VARIANTS[v],
                           "stop_s": args.stop, "reference_peak_N": ref, **r})
     if args.json:

@@ -22,7 +22,8 @@ start of the step.  This scheme makes those values consistent at the end of the 
    time alone, get the identity's column).  Repeat 3-4 until the residual is below
    tolerance (``criterion = "residual"``, or ``"correction"``: the next Newton step is);
    the last trial is the accepted step, stepped again only if a Jacobian build came after
-   it;
+   it.  ``criterion = "effect"`` judges the remaining residual by its effect instead and
+   may accept a linearly implicit step (see below);
 5. where Newton does not converge (a jump in tabulated contact functions, a singular
    Jacobian), restore the states and take the step as two half steps, down to H / 16.
 
@@ -35,6 +36,21 @@ Y32 bogie over the elastic track, tread and flange contact, is measured by
 against the monolithic reference.  What stays: after the predictor the rail velocities miss
 their tolerance by a factor 10-1000 (the rail's own vibration, faster than a quadratic in
 H = 0.5 ms follows), so most steps need one Newton step or more.
+
+The ``effect`` criterion (after the interface-Jacobian co-simulation of Sadjina et al.
+2017: a step corrected through the coupling Jacobian instead of being stepped again).  The
+builds and rank-one updates also give G, the sensitivity of the forward outputs (those
+feeding components later in the order: the bogie's wheel forces on the track) to the lagged
+inputs.  After a trial at w with residual r and the Newton correction dw = -J^-1 r, the
+linear model says what stepping again at w + dw would change: every component's inputs,
+the lagged ones by dw and the forward ones by G dw, and the lagged sources' outputs by
+r + dw.  Where each of the three is within its tolerance computed with ``effect_rtol``
+instead of ``rtol`` (forces: effect_rtol times the larger of |F| and its largest value so
+far plus effect_rtol times 1e4 N), and the Jacobian's last Newton step converged, the step
+is accepted without another trial: the states are the trial's, the interface values w + dw
+and F + G dw.  All three are needed: a force error of a mass in one step hardly shows in
+its position output (a ball on a Hertzian floor, tests/test_implicit.py), so the input
+corrections are judged, not the outputs alone.
 
 ``ImplicitInterface`` is a ``railcosim.master.algorithms.CouplingAlgorithm`` (registered
 there as "implicit"); it reaches the FMUs through the ``Exchange`` alone.  A step it cannot
@@ -59,9 +75,11 @@ class ImplicitInterface:
 
     ``rtol`` [1]: the tolerance of a lagged input is rtol times the larger of its value
     and its largest value so far, plus rtol times ``TYPICAL`` of its unit; at most
-    ``max_iterations`` Newton steps per trial step, ``max_halvings`` halvings.  The
-    solve before issue 13's item 3 is ``predictor_order=1, skip_exogenous=False,
-    broyden_first=False, scaled_broyden=False``."""
+    ``max_iterations`` Newton steps per trial step, ``max_halvings`` halvings.
+    ``effect_rtol`` [1]: the relative tolerance of the ``effect`` criterion's linearly
+    implicit acceptance (module docstring).  The solve before issue 13's item 3 is
+    ``predictor_order=1, skip_exogenous=False, broyden_first=False, scaled_broyden=False``.
+    """
 
     name = "implicit"
     #: every input varies linearly over the step (the lagged ones towards the iterate)
@@ -73,16 +91,20 @@ class ImplicitInterface:
                  rtol: float = 1e-6, max_iterations: int = 8, max_halvings: int = 4,
                  predictor_order: int = 2, skip_exogenous: bool = True,
                  broyden_first: bool = True, criterion: str = "residual",
-                 scaled_broyden: bool = True):
+                 scaled_broyden: bool = True, effect_rtol: float = 1e-4):
         if predictor_order not in (0, 1, 2, 3):
             raise CosimError(f"implicit: predictor_order = {predictor_order!r} must be 0, 1, "
                              "2 or 3 (degree of the extrapolation of the lagged inputs)")
         self.exchange, self.order = exchange, order
         self.rtol, self.max_iterations, self.max_halvings = rtol, max_iterations, max_halvings
         self.predictor_order = predictor_order
-        if criterion not in ("residual", "correction"):
-            raise CosimError(f"implicit: criterion = {criterion!r} must be 'residual' or "
-                             "'correction'")
+        if criterion not in ("residual", "correction", "effect"):
+            raise CosimError(f"implicit: criterion = {criterion!r} must be 'residual', "
+                             "'correction' or 'effect'")
+        if not 0 < effect_rtol < 1:
+            raise CosimError(f"implicit: effect_rtol = {effect_rtol!r} must be in (0, 1) "
+                             "(relative tolerance of the forward outputs)")
+        self.effect_rtol = effect_rtol
         self.skip_exogenous, self.broyden_first = skip_exogenous, broyden_first
         self.criterion, self.scaled_broyden = criterion, scaled_broyden
         self._trusted = False          # the Jacobian's last Newton step converged
@@ -104,6 +126,21 @@ class ImplicitInterface:
         self.n = len(lagged)
         units = [system.variable(c.target, c.input).unit for c in lagged]
         self._atol = np.array([rtol * TYPICAL.get(u, 1.0) for u in units])
+        # the forward outputs (feeding components later in the order: the bogie's forces on
+        # the track), their sensitivity to the lagged inputs (``effect`` criterion) and the
+        # tolerance of the change the remaining residual would cause in them
+        fwd = sorted({(c.source, c.output) for c in system.connections
+                      if rank[c.source] < rank[c.target]})
+        self._fsrc = np.array([exchange.index(s, o) for s, o in fwd], dtype=int)
+        self._fatol = np.array([effect_rtol * TYPICAL.get(system.variable(s, o).unit, 1.0)
+                                for s, o in fwd])
+        self._fscale = np.zeros(len(fwd))
+        self._forward = np.zeros(len(fwd))     # their values at the last trial
+        #: d(forward outputs)/d(lagged inputs), by the same builds and rank-one updates
+        self.effect_jacobian = np.zeros((len(fwd), self.n))
+        #: per step accepted by the ``effect`` criterion: the largest change of a forward
+        #: output the accepted correction would cause, in effect tolerances
+        self.effects: list[float] = []
         self.jacobian: np.ndarray | None = None
         self._update = np.empty((self.n, self.n))     # Broyden's update, reused
         self._singular = False
@@ -121,6 +158,7 @@ class ImplicitInterface:
         #: per accepted macro step: its trials; per converged solve: the predictor's error,
         #: the largest |accepted - predicted| over the lagged inputs in tolerances
         self.step_trials: list[int] = []
+        self.step_times: list[float] = []          # their start times [s]
         self.predictor_errors: list[float] = []
 
     @staticmethod
@@ -141,6 +179,7 @@ class ImplicitInterface:
         self._advance(t, h, 0)
         self.steps += 1
         self.step_trials.append(self.trials - before)
+        self.step_times.append(t)
 
     def _advance(self, t: float, h: float, depth: int) -> None:
         """Take the step [t, t + h]; where Newton does not converge (a jump in the contact
@@ -189,9 +228,10 @@ class ImplicitInterface:
         watch = self.skip_exogenous and bool(self.exogenous.any())
         if watch:                      # the exogenous sources' values of this step
             fixed = self.exchange.values[self._src[self.exogenous]].copy()
+        effect = self.criterion == "effect"
         if self.jacobian is None or self._jacobian_step != h:
-            self._build_jacobian(states, t, h, w, r)
-            at_w = False
+            w, r, at_w = self._rebuild(states, t, h, w, r, effect)
+        f = self._forward.copy()
         tol = self._tol(w)
         err = None                     # the scaled norm |r / tol| once it is needed
         stalls = 0
@@ -208,10 +248,25 @@ class ImplicitInterface:
             if self.criterion == "correction" and self._trusted and _within(dw, tol):
                 converged = True       # the iterate is within tolerance of the solution
                 break
+            if effect and self._trusted and at_w:
+                df = self.effect_jacobian @ dw
+                ftol = self.effect_rtol * np.maximum(np.abs(f), self._fscale) + self._fatol
+                etol = tol * (self.effect_rtol / self.rtol)
+                if _within(df, ftol) and _within(dw, etol) and _within(r + dw, etol):
+                    # a linearly implicit step: the states of this trial, the interface
+                    # values corrected by the Newton step (the outputs by its effect)
+                    self.effects.append(float(np.max(np.abs(df) / ftol)))
+                    w = w + dw
+                    self.exchange.values[self._src] = w
+                    self.exchange.values[self._fsrc] = f + df
+                    self._fscale = np.maximum(self._fscale, np.abs(f))
+                    converged = True
+                    break
             if it == self.max_iterations:
                 break
             w_new = w + dw
             r_new = self._trial(states, t, h, w_new)
+            f_new = self._forward.copy()
             at_w = True
             if watch:
                 self._unmark_changed(fixed)
@@ -220,7 +275,7 @@ class ImplicitInterface:
                     fixed = self.exchange.values[self._src[self.exogenous]].copy()
             tol_new = self._tol(w_new)
             if _within(r_new, tol_new):
-                self._broyden(dw, r_new - r)
+                self._broyden(dw, r_new - r, f_new - f)
                 self._trusted = True
                 w, r, tol = w_new, r_new, tol_new
                 converged = True
@@ -233,16 +288,17 @@ class ImplicitInterface:
                 # update first where ``broyden_first``, else (or stalled again) rebuild it
                 stalls += 1
                 if self.broyden_first and stalls == 1:
-                    self._broyden(dw, r_new - r)
+                    self._broyden(dw, r_new - r, f_new - f)
                     self._trusted = False
                 else:
-                    self._build_jacobian(states, t, h, w_new, r_new)
-                    at_w = False
+                    w_new, r_new, at_w = self._rebuild(states, t, h, w_new, r_new, effect)
+                    f_new = self._forward.copy()
+                    tol_new = self._tol(w_new)
                     err_new = None
             else:
-                self._broyden(dw, r_new - r)
+                self._broyden(dw, r_new - r, f_new - f)
                 self._trusted = True
-            w, r, tol, err = w_new, r_new, tol_new, err_new
+            w, r, tol, err, f = w_new, r_new, tol_new, err_new, f_new
         if converged:
             if not at_w:
                 r = self._trial(states, t, h, w)
@@ -268,6 +324,7 @@ class ImplicitInterface:
             ex.send(n)
             comp.do_step(t, h)
             ex.read(n)
+        self._forward[:] = ex.values[self._fsrc]
         return w - ex.values[self._src]
 
     def _predict(self, t_end: float) -> np.ndarray:
@@ -293,7 +350,17 @@ class ImplicitInterface:
     def _tol(self, w: np.ndarray) -> np.ndarray:
         return self.rtol * np.maximum(np.abs(w), self._scale) + self._atol
 
-    def _build_jacobian(self, states, t, h, w, r) -> None:
+    def _rebuild(self, states, t, h, w, r, effect: bool):
+        """Build the Jacobian at ``w``; return the iterate, its residual and whether the
+        components are at it.  With the ``effect`` criterion the iterate becomes the last
+        perturbed trial's (as good a Newton iterate as ``w``, and the components are at
+        it, so a linearly implicit step may start from it without stepping again)."""
+        last = self._build_jacobian(states, t, h, w, r)
+        if effect and last is not None:
+            return last[0], last[1], True
+        return w, r, False
+
+    def _build_jacobian(self, states, t, h, w, r):
         """Finite-difference Jacobian of the residual at ``w`` (residual ``r``, the
         components just stepped with it), one trial per lagged input; the components end at
         the last perturbed trial.  With ``skip_exogenous``, the lagged inputs whose source
@@ -304,6 +371,8 @@ class ImplicitInterface:
         later build that sees such an output change marks it endogenous again."""
         ex = self.exchange
         y0 = ex.values[self._src].copy()
+        f0 = self._forward.copy()
+        last = None
         changed = np.zeros(self.n, dtype=bool)
         skip = self.exogenous if (self.skip_exogenous and self.jacobian is not None) else None
         jac = np.eye(self.n) if skip is not None else np.zeros((self.n, self.n))
@@ -313,14 +382,18 @@ class ImplicitInterface:
             dk = 1e-6 * max(abs(w[k]), self._scale[k]) + 1e3 * self._atol[k]
             wk = w.copy()
             wk[k] += dk
-            jac[:, k] = (self._trial(states, t, h, wk) - r) / dk
+            rk = self._trial(states, t, h, wk)
+            jac[:, k] = (rk - r) / dk
+            self.effect_jacobian[:, k] = (self._forward - f0) / dk
             changed |= ex.values[self._src] != y0
             self.jacobian_trials += 1
+            last = (wk, rk)
         self.exogenous = ~changed if skip is None else self.exogenous & ~changed
         self.jacobian = jac
         self._jacobian_step = h
         self.jacobian_builds += 1
         self._trusted = True
+        return last
 
     def _unmark_changed(self, fixed: np.ndarray) -> None:
         """Mark endogenous again the exogenous lagged inputs whose sources' values differ
@@ -329,7 +402,7 @@ class ImplicitInterface:
         exo = np.flatnonzero(self.exogenous)
         self.exogenous[exo[self.exchange.values[self._src[exo]] != fixed]] = False
 
-    def _broyden(self, dw: np.ndarray, dr: np.ndarray) -> None:
+    def _broyden(self, dw: np.ndarray, dr: np.ndarray, df: np.ndarray) -> None:
         """Broyden's rank-one update J += (dr - J dw) v^T / (v^T dw), in place (the same
         operations as ``np.outer(...) / denom`` without its temporaries): v = dw (the
         least change of J in the Frobenius norm), or with ``scaled_broyden`` v = dw / a**2
@@ -341,6 +414,8 @@ class ImplicitInterface:
             update = np.multiply.outer(dr - self.jacobian @ dw, v, out=self._update)
             update /= denom
             self.jacobian += update
+            self.effect_jacobian += np.multiply.outer(
+                (df - self.effect_jacobian @ dw) / denom, v)
 
 
 def _within(r: np.ndarray, tol: np.ndarray) -> bool:
