@@ -11,11 +11,18 @@ linear, so its exact solution is a matrix exponential.
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 import scipy.linalg
 
-from railcosim.fmus.bogie.model import Y32BogieModel
+from railcosim.fmus.bogie.model import CoCoBogieModel, Y32BogieModel
+from railcosim.fmus.common import integrators, kernels
+from railcosim.fmus.common.fmu_base import ModelSlave
 from railcosim.fmus.common.integrators import (
     ROS2,
     ROS34PW2,
@@ -26,6 +33,8 @@ from railcosim.fmus.common.integrators import (
     rk4_step,
     rosenbrock_w_step,
 )
+from railcosim.fmus.locomotive.model import Locomotive060EAModel
+from railcosim.fmus.track.elastic import ElasticTrackModel
 from railcosim.master import load_scenario, simulate
 from railcosim.master.scenario import find_scenario
 from railcosim.master.component import Component, description_for
@@ -301,3 +310,78 @@ def test_bad_solver_parameter_names_itself_and_its_range(fmu_paths, name, value,
     errors = [m for m in comp.messages if m.startswith("[ERROR]")]
     assert errors and name in errors[0] and repr(value) in errors[0], comp.messages
     assert all(w in errors[0] for w in words), errors[0]
+
+
+#: the models that hand a compiled integrator their derivatives kernel
+LOOP_MODELS = (Y32BogieModel, CoCoBogieModel, ElasticTrackModel, Locomotive060EAModel)
+#: (solver.method, solver.jacobian): every step rule, every form of the Rosenbrock-W solve
+LOOP_METHODS = (("rk4", "damping"), ("heun", "damping"), ("euler", "damping"),
+                ("ros2", "mechanical"), ("ros34pw2", "damping"), ("ros34pw2", "full"))
+
+
+def _slave(model_class, method: str, jacobian: str, compiled_loop: bool) -> ModelSlave:
+    """An in-process FMU slave of ``model_class`` (what the build wraps), initialised with
+    4 internal steps per 1 ms doStep, quadratic input interpolation, half of the inputs
+    stamped at the step end; ``compiled_loop`` False: the Python loop (the reference)."""
+    slave = type(f"{model_class.__name__}Slave", (ModelSlave,),
+                 {"model_class": model_class})(instance_name="loop")
+    names = [v.name for v in slave._proto.input_specs]
+    slave._pvals.update({"solver.method": method, "solver.jacobian": jacobian,
+                         "solver.step": 2.5e-4, "solver.jacobian_interval": 2e-3,
+                         "coupling.input_order": 2,
+                         "coupling.step_end_inputs": ",".join(names[::2])})
+    slave.setup_experiment(0.0)
+    slave.exit_initialization_mode()
+    slave._compiled_loop = compiled_loop
+    return slave
+
+
+@pytest.mark.parametrize("model_class", LOOP_MODELS, ids=lambda c: c.__name__)
+@pytest.mark.parametrize(("method", "jacobian"), LOOP_METHODS)
+def test_compiled_loop_equals_the_python_loop(model_class, method, jacobian):
+    """The whole integration of a doStep as one kernel call (``integrators.explicit_steps``,
+    ``rosenbrock_steps``, the inputs interpolated inside) gives the state of the Python loop
+    over the step rules to 1e-12 relative (measured: bit for bit) after 5 doSteps with
+    varying inputs (Jacobian refreshes included), makes no Python derivatives call between
+    the Jacobians, and counts the same derivative calls.  In the mode of this process
+    (compiled, or RAILCOSIM_NUMBA=0: test_compiled_loop_interpreted)."""
+    assert kernels.COMPILED == (os.environ.get("RAILCOSIM_NUMBA", "1") != "0")
+    assert hasattr(integrators.explicit_steps, "py_func") == kernels.COMPILED
+    states, calls = [], []
+    for compiled_loop in (False, True):
+        slave = _slave(model_class, method, jacobian, compiled_loop)
+        model = slave._model
+        python_calls = []
+        derivatives = model.derivatives
+        model.derivatives = lambda t, x, u: python_calls.append(t) or derivatives(t, x, u)
+        x0, u0 = slave._x.copy(), slave._u.copy()
+        for k in range(5):
+            wave = np.sin(0.7 * k + np.arange(len(u0)))
+            slave._u[:] = u0 * (1.0 + 1e-3 * wave) + 1e-4 * wave
+            jac_calls = slave._rhs_calls
+            assert slave.do_step(k * 1e-3, 1e-3)
+            stages = 4 * integrators.RHS_PER_STEP[method]
+            assert slave._rhs_calls - jac_calls >= stages
+            if compiled_loop:       # every Python call made is a Jacobian column
+                assert len(python_calls) == slave._rhs_calls - jac_calls - stages
+            python_calls.clear()
+        assert np.any(slave._x != x0), "the steps moved nothing: proves nothing"
+        states.append(slave._x.copy())
+        calls.append(slave._rhs_calls)
+    python, compiled = states
+    assert calls[0] == calls[1]
+    assert np.all(np.abs(compiled - python) <= 1e-12 * np.abs(python)), \
+        np.max(np.abs(compiled - python) / np.maximum(np.abs(python), 1e-300))
+
+
+def test_compiled_loop_interpreted():
+    """test_compiled_loop_equals_the_python_loop in a fresh interpreter with
+    RAILCOSIM_NUMBA=0: the same loop functions run as plain Python and agree too."""
+    root = Path(__file__).resolve().parent.parent
+    env = {**os.environ, "RAILCOSIM_NUMBA": "0"}
+    done = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider",
+                           str(Path(__file__)), "-k", "compiled_loop_equals"],
+                          cwd=root, env=env, capture_output=True, text=True, timeout=900)
+    cases = len(LOOP_MODELS) * len(LOOP_METHODS)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    assert f"{cases} passed" in done.stdout, done.stdout[-3000:]

@@ -50,6 +50,7 @@ logger, never as numpy warnings on the host's stderr.
 from __future__ import annotations
 
 import math
+import os
 import pickle
 import sys
 import time
@@ -65,7 +66,8 @@ from pythonfmu.variables import Boolean, Integer, Real, String
 from .fmi_access import FastRealAccess
 from .input_history import InputHistory
 from .integrators import (METHODS, RHS_PER_STEP, ROSENBROCK_METHODS, DenseW, SecondOrderW,
-                          fd_columns, rosenbrock_w_step)
+                          fd_columns, integrate_explicit, integrate_rosenbrock,
+                          rosenbrock_w_step)
 from .model import Model, Parameter, ParameterError, Variable
 from .units import UNITS, check_unit
 
@@ -247,6 +249,10 @@ class ModelSlave(FastRealAccess, Fmi2Slave):
         self._pvals.update(values)
         self._model = model
         self._step_rule = METHODS.get(values["solver.method"])
+        # the whole integration of a doStep in one kernel call where the model hands its
+        # derivatives kernel; RAILCOSIM_COMPILED_LOOP=0 keeps the Python loop (the reference)
+        self._compiled_loop = os.environ.get("RAILCOSIM_COMPILED_LOOP", "1").strip().lower() \
+            not in ("0", "off", "false", "no")
         self._rosenbrock = ROSENBROCK_METHODS.get(values["solver.method"])
         self._jac_kind = values["solver.jacobian"]
         self._jac_interval = values["solver.jacobian_interval"]
@@ -345,7 +351,13 @@ class ModelSlave(FastRealAccess, Fmi2Slave):
         """Integrate over [t, t + h]; None when done, else why not (the state kept).  The
         model's discrete state advances at the accepted end point (``Model.end_step``; at the
         first step the start point comes first, as the outputs at the start showed it);
-        the end point after every check, so a failed step never reaches it."""
+        the end point after every check, so a failed step never reaches it.
+
+        A model that hands its derivatives kernel (``derivatives_kernel``: dx/dt =
+        kernel(*arguments, x, u)) is integrated over the whole step in one kernel call
+        (``integrators.integrate_explicit``, ``integrate_rosenbrock``: the step rules and the
+        input interpolation inside, the same arithmetic as the Python loop, which stays for
+        the other models and with ``RAILCOSIM_COMPILED_LOOP=0``)."""
         model, hist = self._model, self._history
         u_now = self._u.copy()
         hist.begin_step(t, h, u_now)
@@ -357,12 +369,23 @@ class ModelSlave(FastRealAccess, Fmi2Slave):
         if model.n_states:
             def rhs(tau, xx):
                 return model.derivatives(tau, xx, hist.evaluate(tau, u_now))
-            if self._rosenbrock is None:
+            handed = getattr(model, "derivatives_kernel", None) if self._compiled_loop else None
+            method = self._rosenbrock
+            if handed is not None:         # the whole loop in one kernel call
+                f, arguments = handed
+                inputs = hist.kernel_arguments(u_now)
+                if method is None:
+                    x = integrate_explicit(self._pvals["solver.method"], f, arguments, inputs,
+                                           t, dt, n, x)
+                else:
+                    x = integrate_rosenbrock(method, self._w_solve(t, dt), f, arguments,
+                                             inputs, t, dt, n, x)
+            elif method is None:
                 step = self._step_rule
                 for j in range(n):
                     x = step(rhs, t + j * dt, x, dt)
             else:
-                method, solve = self._rosenbrock, self._w_solve(t, dt)
+                solve = self._w_solve(t, dt)
                 for j in range(n):
                     x = rosenbrock_w_step(method, rhs, t + j * dt, x, dt, solve)
             self._rhs_calls += n * RHS_PER_STEP[self._pvals["solver.method"]]

@@ -87,6 +87,13 @@ class InputHistory:
         values[m] = u
         self._counts[row] = m + 1
 
+    def kernel_arguments(self, u_now: np.ndarray) -> tuple:
+        """The arguments of :func:`inputs_at` before ``tau``: ``inputs_at(*arguments, tau)``
+        is ``evaluate(tau, u_now)``, for a compiled integrator that evaluates the inputs
+        inside its own loop (the arrays are this history's own, not copies)."""
+        return (self.order, self._mode, self.step_end, self._stamps, self._values,
+                self._counts, np.ascontiguousarray(u_now, dtype=float))
+
     def evaluate(self, tau: float, u_now: np.ndarray) -> np.ndarray:
         """Input vector at time ``tau`` [s] within the current step."""
         if self.order == 0:
@@ -134,3 +141,13 @@ def lagrange_inputs(mode, step_end, stamps, values, counts, tau):
     if mode == _MIXED:
         out = np.where(step_end, lagrange(stamps[1], values[1], counts[1], tau), out)
     return out
+
+
+@kernel
+def inputs_at(order, mode, step_end, stamps, values, counts, u_now, tau):
+    """``InputHistory.evaluate(tau, u_now)`` from the history's arrays
+    (``InputHistory.kernel_arguments``): the inputs set, ``u_now``, when the polynomial is of
+    degree ``order`` 0, else :func:`lagrange_inputs` at ``tau`` [s]."""
+    if order == 0:
+        return u_now
+    return lagrange_inputs(mode, step_end, stamps, values, counts, tau)

@@ -57,33 +57,38 @@ K = da/dq and C = da/dv of ``J = [[0, I], [K, C]]`` with one LU of the n_v x n_v
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
+from .input_history import inputs_at
+from .kernels import kernel, numba
+
 Rhs = Callable[[float, np.ndarray], np.ndarray]
 Solve = Callable[[np.ndarray], np.ndarray]
 
 
-def euler_step(f: Rhs, t: float, x: np.ndarray, h: float) -> np.ndarray:
-    """Explicit Euler, order 1."""
-    return x + h * f(t, x)
+def euler_step(f: Rhs, t: float, x: np.ndarray, h: float, *fargs) -> np.ndarray:
+    """Explicit Euler, order 1.  ``f(t, x, *fargs)`` is the right-hand side (``fargs``: none
+    for a Python callable; a compiled loop hands its model's kernel and arguments)."""
+    return x + h * f(t, x, *fargs)
 
 
-def heun_step(f: Rhs, t: float, x: np.ndarray, h: float) -> np.ndarray:
+def heun_step(f: Rhs, t: float, x: np.ndarray, h: float, *fargs) -> np.ndarray:
     """Heun (explicit trapezoidal), order 2."""
-    k1 = f(t, x)
-    k2 = f(t + h, x + h * k1)
+    k1 = f(t, x, *fargs)
+    k2 = f(t + h, x + h * k1, *fargs)
     return x + 0.5 * h * (k1 + k2)
 
 
-def rk4_step(f: Rhs, t: float, x: np.ndarray, h: float) -> np.ndarray:
+def rk4_step(f: Rhs, t: float, x: np.ndarray, h: float, *fargs) -> np.ndarray:
     """Classical fourth-order Runge-Kutta."""
-    k1 = f(t, x)
-    k2 = f(t + 0.5 * h, x + 0.5 * h * k1)
-    k3 = f(t + 0.5 * h, x + 0.5 * h * k2)
-    k4 = f(t + h, x + h * k3)
+    k1 = f(t, x, *fargs)
+    k2 = f(t + 0.5 * h, x + 0.5 * h * k1, *fargs)
+    k3 = f(t + 0.5 * h, x + 0.5 * h * k2, *fargs)
+    k4 = f(t + h, x + h * k3, *fargs)
     return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
@@ -163,17 +168,51 @@ RHS_PER_STEP: dict[str, int] = {"rk4": 4, "heun": 2, "euler": 1,
 def rosenbrock_w_step(method: RosenbrockW, f: Rhs, t: float, x: np.ndarray, h: float,
                       solve: Solve) -> np.ndarray:
     """One step ``h`` [s] of the Rosenbrock-W ``method`` from (t, x); ``solve(r)`` returns
-    ``(I/(h gamma) - J)^-1 r`` for the step's ``h`` (``DenseW`` or ``SecondOrderW``).  The
-    stages are rows of one array, so that each stage's state and right-hand side take one
-    product with a row of the coefficients."""
-    a, c, times = method.a, method.c, method.times
-    stages = np.empty((method.stages, len(x)))
-    stages[0] = solve(f(t, x))
-    for i in range(1, method.stages):
+    ``(I/(h gamma) - J)^-1 r`` for the step's ``h`` (``DenseW`` or ``SecondOrderW``)."""
+    return rosenbrock_w_stages(method.a, method.c, method.m, method.times, f, t, x, h, solve,
+                               ())
+
+
+def rosenbrock_w_stages(a, c, m, times, f, t, x, h, solve, sargs, *fargs):
+    """One step ``h`` [s] of the Rosenbrock-W method of transformed coefficients ``a``,
+    ``c``, ``m``, ``times`` (:class:`RosenbrockW`) from (t, x), the right-hand side
+    ``f(t, x, *fargs)`` and the linear solve ``solve(r, *sargs)`` (a compiled loop hands
+    kernels and their arguments; Python callables take none).  The stages are rows of one
+    array, so that each stage's state and right-hand side take one product with a row of
+    the coefficients."""
+    stages = np.empty((m.shape[0], x.shape[0]))
+    stages[0] = solve(f(t, x, *fargs), *sargs)
+    for i in range(1, m.shape[0]):
         done = stages[:i]
-        r = f(t + times[i] * h, x + a[i, :i] @ done)
-        stages[i] = solve(r + (c[i, :i] / h) @ done)
-    return x + method.m @ stages
+        r = f(t + times[i] * h, x + np.dot(a[i, :i], done), *fargs)
+        stages[i] = solve(r + np.dot(c[i, :i] / h, done), *sargs)
+    return x + np.dot(m, stages)
+
+
+@kernel
+def w_solve(r, dense, inverse, s, q, v, k, rest):
+    """``(s I - J)^-1 r`` from the arguments of ``DenseW`` or ``SecondOrderW``
+    (``kernel_arguments``): ``dense``, ``inverse`` @ r; else the second-order solve of
+    :class:`SecondOrderW` with ``inverse`` = (s I - C - K/s)^-1, the index arrays ``q``
+    (positions), ``v`` (rates), ``rest`` (the states treated explicitly), ``k`` = K (no rows:
+    none) and s = 1/(h gamma) [1/s]."""
+    if dense:
+        return np.dot(inverse, r)
+    rq = r[q]
+    rhs = r[v]
+    if k.shape[0] > 0:
+        rhs = rhs + np.dot(k, rq) / s
+    uv = np.dot(inverse, rhs)
+    out = np.empty(r.shape[0])
+    out[v] = uv
+    out[q] = (rq + uv) / s
+    if rest.shape[0] > 0:
+        out[rest] = r[rest] / s
+    return out
+
+
+_NO_INDEX = np.zeros(0, dtype=np.int64)
+_NO_MATRIX = np.zeros((0, 0))
 
 
 class DenseW:
@@ -182,9 +221,12 @@ class DenseW:
     def __init__(self, jacobian: np.ndarray, h: float, gamma: float):
         n = jacobian.shape[0]
         self.inverse = np.linalg.inv(np.eye(n) / (h * gamma) - jacobian)
+        #: the arguments of :func:`w_solve` after ``r``
+        self.kernel_arguments = (True, self.inverse, 0.0, _NO_INDEX, _NO_INDEX, _NO_MATRIX,
+                                 _NO_INDEX)
 
     def __call__(self, r: np.ndarray) -> np.ndarray:
-        return self.inverse @ r
+        return w_solve(np.ascontiguousarray(r, dtype=float), *self.kernel_arguments)
 
 
 class SecondOrderW:
@@ -195,15 +237,14 @@ class SecondOrderW:
     every other row and column is zero (those states are treated explicitly).
 
     With u_q = (r_q + u_v)/s from the position rows, the rate rows give
-    ``(s I - C - K/s) u_v = r_v + K r_q / s``: one n_v x n_v matrix per step length.
+    ``(s I - C - K/s) u_v = r_v + K r_q / s``: one n_v x n_v matrix per step length, inverted
+    here; the solve is the kernel :func:`w_solve`.
     """
 
     def __init__(self, n: int, positions: np.ndarray, rates: np.ndarray, stiffness,
                  damping: np.ndarray, h: float, gamma: float):
         s = 1.0 / (h * gamma)
         self.s, self.n = s, n
-        self.q, self.v = _as_slice(positions), _as_slice(rates)
-        self.k = stiffness
         matrix = s * np.eye(len(rates)) - damping
         if stiffness is not None:
             matrix = matrix - stiffness / s
@@ -211,30 +252,18 @@ class SecondOrderW:
         rest = np.ones(n, dtype=bool)
         rest[positions] = False
         rest[rates] = False
-        self.rest = np.flatnonzero(rest)
-        self.rest_only = self.rest.size == 0
+        k = _NO_MATRIX if stiffness is None else np.ascontiguousarray(stiffness, dtype=float)
+        #: the arguments of :func:`w_solve` after ``r``
+        self.kernel_arguments = (False, self.inverse, s, _indices(positions), _indices(rates),
+                                 k, np.flatnonzero(rest).astype(np.int64))
 
     def __call__(self, r: np.ndarray) -> np.ndarray:
-        s = self.s
-        rq = r[self.q]
-        rhs = r[self.v]
-        if self.k is not None:
-            rhs = rhs + (self.k @ rq) / s
-        uv = self.inverse @ rhs
-        out = np.empty(self.n)
-        out[self.v] = uv
-        out[self.q] = (rq + uv) / s
-        if not self.rest_only:
-            out[self.rest] = r[self.rest] / s
-        return out
+        return w_solve(np.ascontiguousarray(r, dtype=float), *self.kernel_arguments)
 
 
-def _as_slice(indices: np.ndarray):
-    """``indices`` as a slice when they are consecutive (cheaper to index), else as is."""
-    indices = np.asarray(indices, dtype=int)
-    if indices.size and np.array_equal(indices, np.arange(indices[0], indices[0] + indices.size)):
-        return slice(int(indices[0]), int(indices[0]) + int(indices.size))
-    return indices
+def _indices(indices) -> np.ndarray:
+    """``indices`` as a contiguous int64 array (what :func:`w_solve` takes)."""
+    return np.ascontiguousarray(indices, dtype=np.int64)
 
 
 def fd_columns(f: Rhs, t: float, x: np.ndarray, columns: np.ndarray,
@@ -260,3 +289,82 @@ def fd_columns(f: Rhs, t: float, x: np.ndarray, columns: np.ndarray,
         out[:, k] = (np.asarray(f(t, xp), dtype=float)[sel] - f0[sel]) / delta
         calls += 1
     return out, calls
+
+
+# -- the whole integration over one communication step, compiled -------------------------
+#: codes of the explicit methods in :func:`explicit_steps`
+EXPLICIT_CODES: dict[str, int] = {"euler": 0, "heun": 1, "rk4": 2}
+
+# the step rules above, compiled (the plain functions stay the Python loop's reference)
+_euler_kernel = kernel(euler_step)
+_heun_kernel = kernel(heun_step)
+_rk4_kernel = kernel(rk4_step)
+_rosenbrock_kernel = kernel(rosenbrock_w_stages)
+
+
+@kernel
+def model_rhs(t, x, f, arguments, inputs):
+    """dx/dt at (t [s], x) of a model handing its derivatives kernel ``f`` and ``arguments``
+    (``Model.derivatives_kernel``: dx/dt = f(*arguments, x, u)), the inputs u evaluated by
+    ``input_history.inputs_at(*inputs, t)`` (``InputHistory.kernel_arguments``)."""
+    return f(*arguments, x, inputs_at(*inputs, t))
+
+
+def integrate_explicit(method: str, f, arguments: tuple, inputs: tuple, t: float, dt: float,
+                       n: int, x: np.ndarray) -> np.ndarray:
+    """The state after ``n`` steps ``dt`` [s] from (t [s], x) of the explicit ``method``
+    (a name of :data:`EXPLICIT_CODES`) on the model's derivatives kernel ``f`` with its
+    ``arguments`` and the inputs of ``InputHistory.kernel_arguments`` (``inputs``): one
+    kernel call, :func:`explicit_steps`."""
+    return explicit_steps(EXPLICIT_CODES[method], model_rhs, f, arguments, inputs, float(t),
+                          float(dt), int(n), x)
+
+
+def integrate_rosenbrock(method: RosenbrockW, solve, f, arguments: tuple, inputs: tuple,
+                         t: float, dt: float, n: int, x: np.ndarray) -> np.ndarray:
+    """:func:`integrate_explicit` for the Rosenbrock-W ``method`` with the linear solve
+    ``solve`` for this ``dt`` (``DenseW`` or ``SecondOrderW``): :func:`rosenbrock_steps`."""
+    return rosenbrock_steps(model_rhs, w_solve, method.a, method.c, method.m, method.times,
+                            solve.kernel_arguments, f, arguments, inputs, float(t), float(dt),
+                            int(n), x)
+
+
+# The right-hand side and the solve reach the loops below as arguments from Python, never
+# as values of their global names inside a kernel: numba would make those first-class
+# function objects whose addresses are dynamic globals, and the loop could not be cached.
+# Handed on from a loop to a step rule, they are numba's first-class function type, which
+# numba calls experimental and warns about once per compile: the loops give the Python
+# loop's numbers bit for bit (tests/test_integrators.py), so that warning is not printed on
+# the host's stderr.
+if numba is not None:
+    warnings.filterwarnings("ignore", message="First-class function type feature is "
+                            "experimental", category=numba.NumbaExperimentalFeatureWarning)
+@kernel
+def explicit_steps(code, rhs, f, arguments, inputs, t, dt, n, x):
+    """``n`` steps ``dt`` [s] from (t [s], x) of the explicit method ``code``
+    (:data:`EXPLICIT_CODES`) on ``rhs`` = :func:`model_rhs`: the Python loop of
+    ``fmu_base.ModelSlave._advance`` over ``METHODS`` in one call, the same arithmetic (step
+    j starts at t + j dt)."""
+    for j in range(n):
+        tj = t + j * dt
+        if code == 2:
+            x = _rk4_kernel(rhs, tj, x, dt, f, arguments, inputs)
+        elif code == 1:
+            x = _heun_kernel(rhs, tj, x, dt, f, arguments, inputs)
+        else:
+            x = _euler_kernel(rhs, tj, x, dt, f, arguments, inputs)
+    return x
+
+
+@kernel
+def rosenbrock_steps(rhs, solve, a, c, m, times, solve_arguments, f, arguments, inputs, t, dt,
+                     n, x):
+    """``n`` steps ``dt`` [s] from (t [s], x) of the Rosenbrock-W method of coefficients
+    ``a``, ``c``, ``m``, ``times`` on ``rhs`` = :func:`model_rhs`, every stage solved by
+    ``solve`` = :func:`w_solve` with ``solve_arguments`` (``DenseW``/``SecondOrderW``
+    ``.kernel_arguments`` for this ``dt``): the Python loop over :func:`rosenbrock_w_step` in
+    one call."""
+    for j in range(n):
+        x = _rosenbrock_kernel(a, c, m, times, rhs, t + j * dt, x, dt, solve, solve_arguments,
+                               f, arguments, inputs)
+    return x

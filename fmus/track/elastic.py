@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..common.kernels import kernel
 from ..common.model import Parameter, StateGroup, Variable
 from ..common.wheel_rail import MAX_AXLES, SIDES
 from .base import TrackModel
@@ -144,6 +145,13 @@ class ElasticTrackModel(TrackModel):
                                    p["sleeper.vertical_damping"])
         return mass, damping, stiffness
 
+    @property
+    def derivatives_kernel(self):
+        """(kernel, arguments) with dx/dt = kernel(*arguments, x, u): :func:`elastic_rates`
+        and the track's constants, for a compiled integrator that evaluates the track inside
+        its own loop (the derivatives do not depend on time t)."""
+        return elastic_rates, self._equations
+
     def derivatives(self, t, x, u):
         """The rates, then q'' = M^-1 (f - C q' - K q) under every axle: one call of the
         compiled ``kernels.elastic_derivatives``."""
@@ -157,3 +165,10 @@ class ElasticTrackModel(TrackModel):
         ``kernels.elastic_outputs``."""
         return elastic_outputs(np.asarray(x, dtype=float), np.asarray(u, dtype=float),
                                *self._equations, *self.geometry)
+
+
+@kernel
+def elastic_rates(stiffness, damping, inv_mass, preload, e, x, u):
+    """``kernels.elastic_derivatives`` in the form ``kernel(*arguments, x, u)`` of the models'
+    ``derivatives_kernel`` (arguments: ``ElasticTrackModel._equations``)."""
+    return elastic_derivatives(x, u, stiffness, damping, inv_mass, preload, e)
