@@ -336,6 +336,14 @@ def _slave(model_class, method: str, jacobian: str, compiled_loop: bool) -> Mode
     return slave
 
 
+def _counted(derivatives, calls: list):
+    """``derivatives`` appending the time of every call to ``calls``."""
+    def counted(t, x, u):
+        calls.append(t)
+        return derivatives(t, x, u)
+    return counted
+
+
 @pytest.mark.parametrize("model_class", LOOP_MODELS, ids=lambda c: c.__name__)
 @pytest.mark.parametrize(("method", "jacobian"), LOOP_METHODS)
 def test_compiled_loop_equals_the_python_loop(model_class, method, jacobian):
@@ -352,8 +360,7 @@ def test_compiled_loop_equals_the_python_loop(model_class, method, jacobian):
         slave = _slave(model_class, method, jacobian, compiled_loop)
         model = slave._model
         python_calls = []
-        derivatives = model.derivatives
-        model.derivatives = lambda t, x, u: python_calls.append(t) or derivatives(t, x, u)
+        model.derivatives = _counted(model.derivatives, python_calls)
         x0, u0 = slave._x.copy(), slave._u.copy()
         for k in range(5):
             wave = np.sin(0.7 * k + np.arange(len(u0)))
