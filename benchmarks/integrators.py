@@ -3,6 +3,8 @@
     python benchmarks/integrators.py [--case defect|startup|both] [--repeat 3]
                                      [--defect-stop 0.3] [--startup-stop 3]
     python benchmarks/integrators.py --case default [--default-stop 0.6]
+    python benchmarks/integrators.py --case dostep [--repeat 3] [--dosteps 400]
+                                     [--baseline OTHER_CHECKOUT/.venv/bin/python]
 
 Each case is run with RK4 at today's internal step and with the linearly implicit
 Rosenbrock-W methods (``fmus/common/integrators.py``) at one internal step per communication
@@ -35,6 +37,15 @@ side mean much.
    first axle at t = 0.05 s); printed: the largest differences from it of the first axle's
    tractive force, the speed and the total tractive force, relative to their peaks.
 
+4. ``dostep`` (``--case dostep`` only): the CPU time of one doStep of the bogie and of the
+   track of ``scenarios/y32_defect_2.1mm.toml`` (its parameters, in-process FMU slaves, no
+   FMI or master; H = 0.5 ms, inputs varied by 0.1 % each step, linear interpolation of
+   step-end inputs as the implicit master sets it), RK4 at 0.25 ms and ros34pw2 at 0.5 ms:
+   the whole integration as one kernel call (``compiled loop``) beside the Python loop over
+   the step rules (``RAILCOSIM_COMPILED_LOOP=0``) and, with ``--baseline PYTHON``, another
+   checkout's interpreter (``before``), each in fresh interpreters, the modes alternating per
+   round, median of ``--repeat`` rounds of ``--dosteps`` doSteps.
+
 The settings measured are the ones in ``CASES`` below; the scenarios' own defaults are not
 changed here.
 
@@ -55,7 +66,10 @@ CPU s per simulated s, peak guiding force against the monolithic reference:
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -198,15 +212,90 @@ def measure(case: str, stop: float, repeat: int) -> None:
         print(f"{'':>16} CPU ratio to {variants[0][0]}: {cpu / cpu0:.3f} (runs: {each} s)")
 
 
+#: the doStep case: (component of the default scenario, solver label, solver parameters)
+DOSTEP = [(c, label, solver) for c in ("bogie", "track") for label, solver in (
+    ("rk4 0.25 ms", {"solver.method": "rk4", "solver.step": 2.5e-4}),
+    ("ros34pw2 0.5 ms", {"solver.method": "ros34pw2", "solver.step": 5e-4, **ROS}))]
+DOSTEP_H = 5e-4        #: [s] the default scenario's communication step
+
+
+def dostep_child(dosteps: int) -> dict:
+    """CPU us per doStep of every ``DOSTEP`` case in this process (``--dostep-child``)."""
+    from railcosim.fmus.common.fmu_base import ModelSlave
+    from railcosim.master.build import PRODUCT_FMUS
+    import importlib
+    sc = load_scenario(str(ROOT / CASES["default"][0]))
+    comps = {c.name: c for c in sc.components}
+    out = {}
+    for name, label, solver in DOSTEP:
+        spec = PRODUCT_FMUS[comps[name].fmu]
+        model_class = getattr(importlib.import_module(f"railcosim.fmus.{spec.module}"),
+                              spec.model_class)
+        slave = type("Slave", (ModelSlave,), {"model_class": model_class})(instance_name=name)
+        slave._pvals.update({**comps[name].parameters, **solver, "coupling.input_order": 1,
+                             "coupling.step_end_inputs": "*"})
+        slave.setup_experiment(0.0)
+        slave.exit_initialization_mode()
+        u0 = slave._u.copy()
+        _dosteps(slave, u0, 0, 20)                 # kernels compiled or loaded
+        c0 = time.process_time()
+        _dosteps(slave, u0, 20, dosteps)
+        out[f"{name} {label}"] = (time.process_time() - c0) / dosteps * 1e6
+    return out
+
+
+def _dosteps(slave, u0: np.ndarray, k0: int, n: int) -> None:
+    """doSteps k0 .. k0 + n - 1 of ``slave``, the inputs ``u0`` varied by 0.1 % each."""
+    ramp = np.arange(len(u0))
+    for k in range(k0, k0 + n):
+        wave = np.sin(0.3 * k + ramp)
+        slave._u[:] = u0 * (1.0 + 1e-3 * wave) + 1e-6 * wave
+        if not slave.do_step(k * DOSTEP_H, DOSTEP_H):
+            raise RuntimeError(f"{slave.instance_name}: doStep failed at step {k}")
+
+
+def measure_dostep(repeat: int, dosteps: int, baseline: str | None) -> None:
+    """The ``dostep`` case: the loop modes (and ``baseline``) in alternating fresh
+    interpreters, medians of ``repeat`` rounds, us CPU per doStep."""
+    modes = [("compiled loop", sys.executable, {}),
+             ("python loop", sys.executable, {"RAILCOSIM_COMPILED_LOOP": "0"})]
+    if baseline:
+        modes.append(("before", baseline, {}))
+    runs: dict[str, list[dict]] = {m[0]: [] for m in modes}
+    for _ in range(repeat):
+        for label, python, env in modes:
+            done = subprocess.run([python, str(Path(__file__).resolve()), "--dostep-child",
+                                   "--dosteps", str(dosteps)], env={**os.environ, **env},
+                                  capture_output=True, text=True, check=True)
+            runs[label].append(json.loads(done.stdout.strip().splitlines()[-1]))
+    cases = list(runs[modes[0][0]][0])
+    print(f"us CPU per doStep (H = {DOSTEP_H * 1e3:g} ms), median of {repeat}:")
+    print(f"{'case':>26} " + " ".join(f"{m[0]:>14}" for m in modes))
+    for case in cases:
+        med = [statistics.median(r[case] for r in runs[m[0]]) for m in modes]
+        print(f"{case:>26} " + " ".join(f"{v:14.1f}" for v in med)
+              + "   ratio compiled/" + "/".join(m[0] for m in modes[1:]) + ": "
+              + ", ".join(f"{med[0] / v:.3f}" for v in med[1:]))
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--case", choices=("defect", "default", "startup", "both"),
+    ap.add_argument("--case", choices=("defect", "default", "startup", "both", "dostep"),
                     default="both", help="both: defect and startup")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--defect-stop", type=float, default=0.3, help="[s]")
     ap.add_argument("--startup-stop", type=float, default=3.0, help="[s]")
     ap.add_argument("--default-stop", type=float, default=0.6, help="[s]")
+    ap.add_argument("--dosteps", type=int, default=400, help="doSteps timed per case")
+    ap.add_argument("--baseline", help="dostep: another checkout's Python, measured beside")
+    ap.add_argument("--dostep-child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.dostep_child:
+        print(json.dumps(dostep_child(args.dosteps)))
+        return
+    if args.case == "dostep":
+        measure_dostep(args.repeat, args.dosteps, args.baseline)
+        return
     if args.case in ("defect", "both"):
         measure("defect", args.defect_stop, args.repeat)
     if args.case == "default":
