@@ -68,21 +68,19 @@ VARIANTS = {
     "+skip": {**OLD, "predictor_order": 2, "skip_exogenous": True},
     "+scaled broyden": {**OLD, "predictor_order": 2, "skip_exogenous": True,
                         "scaled_broyden": True},
-    "default": {},                              # + broyden_first
-    "default cubic": {"predictor_order": 3},
-    "default correction": {"criterion": "correction"},
-    "default rtol 1e-5": {"rtol": 1e-5},
-    "default rtol 1e-4": {"rtol": 1e-4},
-    "effect 1e-6": {"criterion": "effect", "effect_rtol": 1e-6},
-    "effect 1e-5": {"criterion": "effect", "effect_rtol": 1e-5},
-    "effect 1e-4": {"criterion": "effect", "effect_rtol": 1e-4},
-    "effect 1e-3": {"criterion": "effect", "effect_rtol": 1e-3},
-    "effect 1e-2": {"criterion": "effect", "effect_rtol": 1e-2},
-    "effect 3e-2": {"criterion": "effect", "effect_rtol": 3e-2},
-    "effect 1e-1": {"criterion": "effect", "effect_rtol": 1e-1},
-    "effect 1e-4 linear": {"criterion": "effect", "effect_rtol": 1e-4, "predictor_order": 1},
-    "effect 1e-3 linear": {"criterion": "effect", "effect_rtol": 1e-3, "predictor_order": 1},
-    "effect 1e-3 cubic": {"criterion": "effect", "effect_rtol": 1e-3, "predictor_order": 3},
+    "residual": {"criterion": "residual"},      # + broyden_first: the default of 69c5730
+    "residual cubic": {"criterion": "residual", "predictor_order": 3},
+    "correction": {"criterion": "correction"},
+    "residual rtol 1e-5": {"criterion": "residual", "rtol": 1e-5},
+    "residual rtol 1e-4": {"criterion": "residual", "rtol": 1e-4},
+    "default": {},                              # + the effect criterion, effect_rtol 1e-4
+    "effect 1e-6": {"effect_rtol": 1e-6},
+    "effect 1e-5": {"effect_rtol": 1e-5},
+    "effect 1e-3": {"effect_rtol": 1e-3},
+    "effect 1e-2": {"effect_rtol": 1e-2},
+    "effect 3e-2": {"effect_rtol": 3e-2},
+    "effect 1e-3 linear": {"effect_rtol": 1e-3, "predictor_order": 1},
+    "effect 1e-3 cubic": {"effect_rtol": 1e-3, "predictor_order": 3},
 }
 #: phases of the runs [s]: before the defect, the defect on the tread (2.1 mm: all of it),
 #: flange contact of the 4.6 mm case, its limit cycle after the defect
@@ -186,7 +184,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--stop", type=float, default=0.6, help="simulated time [s]")
     parser.add_argument("--repeat", type=int, default=1, help="runs per variant (CPU median)")
-    parser.add_argument("--variants", default="old,default",
+    parser.add_argument("--variants", default="old,residual,default",
                         help=f"comma-separated, of {', '.join(VARIANTS)}")
     parser.add_argument("--cases", default=",".join(CASES))
     parser.add_argument("--out", type=Path, default=ROOT / "results" / "trials")

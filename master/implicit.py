@@ -31,11 +31,19 @@ With the forces of a wheel depending mostly on its own rail, the Jacobian is clo
 diagonal, and one or two Newton iterations per step suffice once it is known (see
 ``docs/interfaces.md`` for the measured iteration counts).  What each option saves on the
 Y32 bogie over the elastic track, tread and flange contact, is measured by
-``benchmarks/trials.py``: 3.04 -> 2.35 trials per step on 0.6 s of the default scenario,
-4.21 -> 3.31 in the flange contact of the 4.6 mm defect, the peak guiding force unchanged
-against the monolithic reference.  What stays: after the predictor the rail velocities miss
-their tolerance by a factor 10-1000 (the rail's own vibration, faster than a quadratic in
-H = 0.5 ms follows), so most steps need one Newton step or more.
+``benchmarks/trials.py``: 3.04 -> 2.35 (residual criterion) -> 1.95 (effect criterion, the
+default) trials per step on 0.6 s of the default scenario, 4.21 -> 3.31 -> 2.53 on the
+4.6 mm defect with its flange contact, 4.48 -> 3.17 (residual -> effect) over 3 s of it
+(the flange limit cycle); the peak guiding force, the RMS differences of the guiding force
+and lateral displacement histories to the monolithic reference unchanged within 0.1 %.
+What stays: after the predictor the wheel forces miss by 1.4-4 N (median) on the tread and
+180 N in flange contact, 30-4000 N at the 75th percentile (the rail's vibration on the
+Hertz springs, faster than a quadratic in H = 0.5 ms follows), so most steps of the defect
+need one Newton step; a looser effect_rtol does not change that (1e-2: 1.9-2.0 trials a
+step on the tread), since every linearly implicit step leaves its states inconsistent by
+the accepted error, which excites that vibration and makes the next prediction miss by
+about twice the tolerance, whatever it is, and the accuracy goes (peak +0.44 % at 1e-2,
++3.3 % at 3e-2 on the 4.6 mm case).
 
 The ``effect`` criterion (after the interface-Jacobian co-simulation of Sadjina et al.
 2017: a step corrected through the coupling Jacobian instead of being stepped again).  The
@@ -48,7 +56,8 @@ r + dw.  Where each of the three is within its tolerance computed with ``effect_
 instead of ``rtol`` (forces: effect_rtol times the larger of |F| and its largest value so
 far plus effect_rtol times 1e4 N), and the Jacobian's last Newton step converged, the step
 is accepted without another trial: the states are the trial's, the interface values w + dw
-and F + G dw.  All three are needed: a force error of a mass in one step hardly shows in
+and F + G dw (the effect tolerance is 1e-4 by default: 6.5 N on a 55 kN wheel load, 1e-5 m/s
+of rail velocity; 1e-3 costs 0.7 % more RMS guiding-force error in the 4.6 mm case).  All three are needed: a force error of a mass in one step hardly shows in
 its position output (a ball on a Hertzian floor, tests/test_implicit.py), so the input
 corrections are judged, not the outputs alone.
 
@@ -90,7 +99,7 @@ class ImplicitInterface:
     def __init__(self, exchange: Exchange, order: list[str], system: System,
                  rtol: float = 1e-6, max_iterations: int = 8, max_halvings: int = 4,
                  predictor_order: int = 2, skip_exogenous: bool = True,
-                 broyden_first: bool = True, criterion: str = "residual",
+                 broyden_first: bool = True, criterion: str = "effect",
                  scaled_broyden: bool = True, effect_rtol: float = 1e-4):
         if predictor_order not in (0, 1, 2, 3):
             raise CosimError(f"implicit: predictor_order = {predictor_order!r} must be 0, 1, "

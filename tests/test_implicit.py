@@ -240,12 +240,9 @@ def test_step_halving_where_newton_fails_keeps_the_answer():
     assert direct.stats()["halvings"] == 0
     assert direct.exchange.values[direct.exchange.index("ball", "x")] == heights[-1]
     # against the impact solved to 1e-12 (the ball rebounds elastically)
-    t = np.arange(n + 1) * h
-    ref = solve_ivp(lambda _, y: [y[1], (hertz(-y[0]) if y[0] < 0 else 0.0) / BALL_MASS
-                                  - GRAVITY], (0.0, t[-1]), [DROP, 0.0], t_eval=t,
-                    method="DOP853", rtol=1e-12, atol=1e-14, max_step=1e-5)
-    assert heights.min() == pytest.approx(ref.y[0].min(), rel=5e-3)   # depth 4.28 mm
-    assert np.max(np.abs(heights - ref.y[0])) < 0.01 * DROP
+    ref = bounce_reference(n, h)
+    assert heights.min() == pytest.approx(ref.min(), rel=5e-3)   # depth 4.28 mm
+    assert np.max(np.abs(heights - ref)) < 0.01 * DROP
 
 
 def test_a_step_it_cannot_solve_is_a_cosim_error_naming_the_input():
@@ -344,24 +341,85 @@ def test_columns_of_inputs_no_iterate_changes_are_skipped_after_the_first_build(
     assert np.max(np.abs(heights - reference)) < 1e-9
 
 
-def test_the_default_solve_gives_the_old_solves_bounce():
+def test_the_residual_criterion_gives_the_old_solves_bounce():
     """The Hertzian bounce with the old solve (linear predictor, every column by finite
-    differences, a rebuild on every stall, Broyden's update unscaled) and the default
-    (quadratic predictor, exogenous columns skipped, a scaled rank-one update before a
-    rebuild): the same heights to 1e-7 of the drop height (measured 1.3e-9), no more
-    Jacobian builds.  The trials they save are measured on the bogie and the track by
+    differences, a rebuild on every stall, Broyden's update unscaled) and the default's
+    predictor and Jacobian with the residual criterion (the default of 69c5730: quadratic
+    predictor, exogenous columns skipped, a scaled rank-one update before a rebuild): the
+    same heights to 1e-7 of the drop height (measured 1.3e-9), no more Jacobian builds.
+    The trials they save are measured on the bogie and the track by
     ``benchmarks/trials.py``; this single contact needs 1.16 a step with either."""
     old = dict(predictor_order=1, skip_exogenous=False, broyden_first=False,
-               scaled_broyden=False)
+               scaled_broyden=False, criterion="residual")
     h_old, s_old = ball_on_floor(hertz, 1e-3, 200, **old)
-    h_new, s_new = ball_on_floor(hertz, 1e-3, 200)
+    h_new, s_new = ball_on_floor(hertz, 1e-3, 200, criterion="residual")
     assert s_new.stats()["jacobian_builds"] <= s_old.stats()["jacobian_builds"]
     assert s_new.stats()["halvings"] == s_old.stats()["halvings"] == 0
     assert np.max(np.abs(h_new - h_old)) < 1e-7 * DROP
 
 
+def bounce_reference(n: int, step: float) -> np.ndarray:
+    """Heights [m] of the ball's Hertzian impact at n + 1 points ``step`` [s] apart,
+    solved to 1e-12 (the ball rebounds elastically)."""
+    t = np.arange(n + 1) * step
+    ref = solve_ivp(lambda _, y: [y[1], (hertz(-y[0]) if y[0] < 0 else 0.0) / BALL_MASS
+                                  - GRAVITY], (0.0, t[-1]), [DROP, 0.0], t_eval=t,
+                    method="DOP853", rtol=1e-12, atol=1e-14, max_step=1e-5)
+    return ref.y[0]
+
+
+def test_the_effect_criterion_keeps_the_bounce_in_fewer_trials():
+    """The default (``criterion = "effect"``, effect_rtol 1e-4) against the residual
+    criterion on the Hertzian bounce: its largest height error against the reference
+    within 1 % of the residual criterion's (measured 9.163e-4 against 9.123e-4 of the drop
+    height, the co-simulation's own error at H = 1 ms), in fewer trials (224 against 231),
+    some steps accepted linearly implicitly, each within its effect tolerance.  Judging
+    the force's effect on the ball's position alone would not hold it: one step's force
+    error hardly moves a 1000 kg mass, and such a criterion, fooled at the impact by the
+    Jacobian from the flight, gave 65 times the error (5.9e-2); the input corrections are
+    judged too (module docstring)."""
+    n, h = 200, 1e-3
+    ref = bounce_reference(n, h)
+    h_res, s_res = ball_on_floor(hertz, h, n, criterion="residual")
+    h_eff, s_eff = ball_on_floor(hertz, h, n)
+    assert s_eff.criterion == "effect"
+    err_res = np.max(np.abs(h_res - ref))
+    err_eff = np.max(np.abs(h_eff - ref))
+    assert err_res < 1e-3 * DROP
+    assert err_eff <= 1.01 * err_res, (err_eff / DROP, err_res / DROP)
+    assert s_eff.stats()["trials"] < s_res.stats()["trials"]
+    assert s_eff.effects and max(s_eff.effects) <= 1.0
+    assert s_eff.stats()["halvings"] == 0
+
+
+def test_a_linearly_implicit_step_takes_an_exogenous_interface_in_one_trial():
+    """The floor's level (0.01 + 10 t^2 m, the ball in the air) with the linear predictor,
+    which misses it by 20 H^2 = 2e-5 m: once that is within the effect tolerance
+    (effect_rtol 1e-3 times the level, from t = 0.03 s) the step is accepted after its
+    first trial, corrected by the Newton step (the level's row of the Jacobian is the
+    identity's, so the correction is exact), where the residual criterion steps again:
+    two trials a step.  Both accept the level to round-off."""
+    def level(t):
+        return 0.01 + 10.0 * t * t                       # [m] of t [s]
+
+    trials, accepted = {}, {}
+    for criterion in ("residual", "effect"):
+        _, solver = ball_on_floor(lambda depth: 0.0, 1e-3, 40, x0=1.0, level=level,
+                                  predictor_order=1, criterion=criterion,
+                                  effect_rtol=1e-3)
+        trials[criterion] = solver.step_trials
+        ex = solver.exchange
+        accepted[criterion] = ex.values[ex.index("floor", "level")]
+    assert trials["residual"][3:] == [2] * 37, trials["residual"]
+    assert trials["effect"][31:] == [1] * 9, trials["effect"]
+    assert sum(trials["effect"]) < sum(trials["residual"])
+    for criterion in trials:
+        assert accepted[criterion] == pytest.approx(level(0.04), rel=1e-12)
+
+
 @pytest.mark.parametrize("option, value", [("predictor_order", 4),
-                                           ("criterion", "step")])
+                                           ("criterion", "step"), ("effect_rtol", 0.0),
+                                           ("effect_rtol", 1.5)])
 def test_a_bad_option_is_refused_naming_it(option, value):
     with pytest.raises(CosimError) as err:
         ball_on_floor(hertz, 1e-3, 1, **{option: value})
