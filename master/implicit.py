@@ -56,10 +56,11 @@ r + dw.  Where each of the three is within its tolerance computed with ``effect_
 instead of ``rtol`` (forces: effect_rtol times the larger of |F| and its largest value so
 far plus effect_rtol times 1e4 N), and the Jacobian's last Newton step converged, the step
 is accepted without another trial: the states are the trial's, the interface values w + dw
-and F + G dw (the effect tolerance is 1e-4 by default: 6.5 N on a 55 kN wheel load, 1e-5 m/s
-of rail velocity; 1e-3 costs 0.7 % more RMS guiding-force error in the 4.6 mm case).  All three are needed: a force error of a mass in one step hardly shows in
-its position output (a ball on a Hertzian floor, tests/test_implicit.py), so the input
-corrections are judged, not the outputs alone.
+and F + G dw.  effect_rtol is 1e-4 by default: 6.5 N on a 55 kN wheel load, 1e-5 m/s of
+rail velocity; 1e-3 costs 0.4 % more RMS guiding-force error in the 4.6 mm case.  All
+three are needed: one step's force error on a mass hardly shows in its position output (a
+ball on a Hertzian floor, tests/test_implicit.py), so the input corrections are judged,
+not the outputs alone.
 
 ``ImplicitInterface`` is a ``railcosim.master.algorithms.CouplingAlgorithm`` (registered
 there as "implicit"); it reaches the FMUs through the ``Exchange`` alone.  A step it cannot
