@@ -215,7 +215,10 @@ class Assembly:
         if any(d == i and k in ia for d, ia, _, _ in self.links):
             raise ScenarioError(f"monolithic: input '{component}.{name}' is connected; "
                                 "only an unconnected input can be driven")
-        entries = [e for e in self.driven.get(i, []) if e[0] != k]
+        old = self.driven.get(i, [])
+        entries = [e for e in old if e[0] != k]
+        if len(entries) == len(old):   # newly driven: the evaluation programs change
+            self._driven_version = self.__dict__.get("_driven_version", 0) + 1
         self.driven[i] = entries + [(k, value)]
 
     def initial_state(self) -> np.ndarray:
@@ -340,13 +343,16 @@ class Assembly:
     def _lean(self) -> "_LeanPlan | None":
         """The evaluation order of :meth:`_plan` as fixed programs (right-hand side, every
         output settled, the discrete states' inputs settled), kept while the models, the
-        order, the links and the driven inputs stay those it was made from (checked by
-        identity and equality, no key built per call); None for an algebraic loop."""
+        order, the links and which inputs are driven stay those it was made from (checked by
+        identity and equality, no key built per call; the driven values are read when the
+        programs run); None for an algebraic loop."""
         lean = self.__dict__.get("_lean_cache")
         models = self.models
         if (lean is not None and lean.links is self.links and lean.n_links == len(self.links)
                 and lean.order == self.order and len(lean.models) == len(models)
-                and all(map(operator.is_, lean.models, models)) and lean.driven == self.driven):
+                and all(map(operator.is_, lean.models, models))
+                and lean.driven_key == (self.__dict__.get("_driven_version", 0),
+                                        len(self.driven))):
             return lean.plan
         plan = self._plan()
         lean = _LeanPlan(self, plan)
@@ -356,15 +362,16 @@ class Assembly:
     def _run_lean(self, lean: "_LeanPlan", program: tuple, t: float, x: np.ndarray):
         """Run one of the programs of :meth:`_lean` at (t, x): the inputs of every model
         (fresh arrays) and the outputs evaluated (None for a model not evaluated)."""
-        models = self.models
+        models, driven_inputs = self.models, self.driven
         us = [d.copy() for d in lean.defaults]
         ys: list = [None] * len(models)
         for i, sl, links, driven, evaluate in program:
             u = us[i]
             for ia, s, ib in links:
                 u[ia] = ys[s][ib]
-            for k, value in driven:
-                u[k] = value(x[sl], u) if callable(value) else value
+            if driven:
+                for k, value in driven_inputs[i]:
+                    u[k] = value(x[sl], u) if callable(value) else value
             if evaluate:
                 ys[i] = models[i].outputs(t, x[sl], u)
         return us, ys
@@ -477,7 +484,7 @@ class Assembly:
 
 class _LeanPlan:
     """:meth:`Assembly._plan` compiled into programs of operations ``(model, its state
-    slice, links to apply before, driven inputs, evaluate its outputs?)``: ``rhs_program``
+    slice, links to apply before, has it driven inputs?, evaluate its outputs?)``: ``rhs_program``
     (the plan's steps, then the links into every model from evaluations made after its
     last), ``full_program`` (steps and finals) and ``step_program`` (the steps the inputs of
     the models with a discrete state, ``stepping``, need: :func:`_needed`).  A link is
@@ -490,7 +497,8 @@ class _LeanPlan:
     def __init__(self, asm: Assembly, plan):
         self.models, self.order = tuple(asm.models), list(asm.order)
         self.links, self.n_links = asm.links, len(asm.links)
-        self.driven = {i: list(e) for i, e in asm.driven.items()}
+        self.driven_key = (asm.__dict__.get("_driven_version", 0), len(asm.driven))
+        self.driven_models = {i for i, e in asm.driven.items() if e}
         self.plan = None if plan is None else self
         if plan is None:
             return
@@ -521,13 +529,12 @@ class _LeanPlan:
             return tuple(out)
 
         for pos, i in enumerate(evaluations):
-            program.append((i, asm.slices[i], links_into(i), tuple(self.driven.get(i, ())),
-                            True))
+            program.append((i, asm.slices[i], links_into(i), i in self.driven_models, True))
             evaluated[i] = pos
         for i in tail:
-            links, driven = links_into(i), tuple(self.driven.get(i, ()))
-            if links or driven:
-                program.append((i, asm.slices[i], links, driven, False))
+            links = links_into(i)
+            if links or i in self.driven_models:
+                program.append((i, asm.slices[i], links, i in self.driven_models, False))
         return tuple(program)
 
 
