@@ -84,14 +84,26 @@ class RealBatch:
     """A fixed set of Real variables of an instance, got or set together again and again:
     their value references and a value buffer as C arrays allocated once; ``values`` is a
     numpy view of the buffer (``Component.get`` fills it, ``Component.put`` sets what it
-    holds), in the SI unit of each variable."""
+    holds), in the SI unit of each variable.  ``out``: a C-contiguous float64 array of
+    ``len(vrs)`` to be the buffer instead (a slice of the exchange's value table, so that a
+    get lands where the coupling reads it, with no copy); the batch keeps it alive."""
 
-    def __init__(self, vrs: list[int]):
+    def __init__(self, vrs: list[int], out: np.ndarray | None = None):
         self.vrs = [int(v) for v in vrs]
         self.size = len(self.vrs)
+        self.c_size = c_size_t(self.size)
         self.c_vrs = (fmi2ValueReference * self.size)(*self.vrs)
-        self.c_values = (fmi2Real * self.size)()
-        self.values = np.ctypeslib.as_array(self.c_values) if self.size else np.zeros(0)
+        if out is None:
+            self.c_values = (fmi2Real * self.size)()
+            self.values = np.ctypeslib.as_array(self.c_values) if self.size else np.zeros(0)
+        else:
+            if (out.dtype != np.float64 or out.ndim != 1 or out.shape[0] != self.size
+                    or not out.flags.c_contiguous or not out.flags.writeable):
+                raise ValueError(f"RealBatch: out must be a writeable C-contiguous float64 "
+                                 f"array of {self.size} values, not {out.dtype} "
+                                 f"{out.shape}")
+            self.values = out
+            self.c_values = out.ctypes.data_as(POINTER(fmi2Real))
 
 
 #: the C functions called directly (``Component._bind``): name -> argument types
@@ -179,6 +191,7 @@ class Component:
         self.time = 0.0
         self._fmu: FMU2Slave | None = None
         self._direct: dict = {}
+        self._handle = None            # the fmi2Component of the live instance
         self._instantiated = False
         self._fatal = False
         _LIVE[name] = self
@@ -216,6 +229,14 @@ class Component:
             func = dll[name]
             func.argtypes, func.restype = argtypes, fmi2Status
             self._direct[name] = func
+        # the calls of every trial, bound once (no dict look-up per call)
+        self._handle = self._fmu.component
+        self._c_get_real = self._direct["fmi2GetReal"]
+        self._c_set_real = self._direct["fmi2SetReal"]
+        self._c_do_step = self._direct["fmi2DoStep"]
+        self._c_get_state = self._direct["fmi2GetFMUstate"]
+        self._c_set_state = self._direct["fmi2SetFMUstate"]
+        self._c_free_state = self._direct["fmi2FreeFMUstate"]
 
     # -- life cycle ----------------------------------------------------------------------
     def instantiate(self, start_time: float, stop_time: float | None = None) -> None:
@@ -264,27 +285,31 @@ class Component:
         """fmi2DoStep from ``t`` over ``h`` [s] (noSetFMUStatePriorToCurrentPoint true, as
         fmpy's ``doStep`` passes it)."""
         self.time = t
-        self._check("fmi2DoStep", self._direct["fmi2DoStep"](
-            self._fmu.component, t, h, fmi2True))
+        status = self._c_do_step(self._handle, t, h, fmi2True)
+        if status > _FMI2_WARNING:
+            self._check("fmi2DoStep", status)
         self.time = t + h
 
-    def batch(self, vrs: list[int]) -> RealBatch:
-        """A ``RealBatch`` of the value references ``vrs`` for repeated ``get``/``put``."""
-        return RealBatch(vrs)
+    def batch(self, vrs: list[int], out: np.ndarray | None = None) -> RealBatch:
+        """A ``RealBatch`` of the value references ``vrs`` for repeated ``get``/``put``
+        (on the buffer ``out`` if given, see ``RealBatch``)."""
+        return RealBatch(vrs, out)
 
     def get(self, batch: RealBatch) -> np.ndarray:
         """One fmi2GetReal of the batch's variables into its buffer; returns
         ``batch.values`` (overwritten by the next ``get`` of this batch)."""
         if batch.size:
-            self._check("fmi2GetReal", self._direct["fmi2GetReal"](
-                self._fmu.component, batch.c_vrs, batch.size, batch.c_values))
+            status = self._c_get_real(self._handle, batch.c_vrs, batch.c_size, batch.c_values)
+            if status > _FMI2_WARNING:
+                self._check("fmi2GetReal", status)
         return batch.values
 
     def put(self, batch: RealBatch) -> None:
         """One fmi2SetReal of the batch's variables to the values in ``batch.values``."""
         if batch.size:
-            self._check("fmi2SetReal", self._direct["fmi2SetReal"](
-                self._fmu.component, batch.c_vrs, batch.size, batch.c_values))
+            status = self._c_set_real(self._handle, batch.c_vrs, batch.c_size, batch.c_values)
+            if status > _FMI2_WARNING:
+                self._check("fmi2SetReal", status)
 
     def get_reals(self, vrs: list[int]) -> list[float]:
         """The Real variables ``vrs`` (one fmi2GetReal through fmpy; for occasional reads,
@@ -299,23 +324,27 @@ class Component:
     def get_state(self):
         """A new FMU state (fmi2GetFMUstate); ``free_state`` releases it."""
         state = fmi2FMUstate()
-        self._check("fmi2GetFMUstate", self._direct["fmi2GetFMUstate"](
-            self._fmu.component, byref(state)))
+        status = self._c_get_state(self._handle, byref(state))
+        if status > _FMI2_WARNING:
+            self._check("fmi2GetFMUstate", status)
         return state
 
     def set_state(self, state) -> None:
-        self._check("fmi2SetFMUstate", self._direct["fmi2SetFMUstate"](
-            self._fmu.component, state))
+        status = self._c_set_state(self._handle, state)
+        if status > _FMI2_WARNING:
+            self._check("fmi2SetFMUstate", status)
 
     def free_state(self, state) -> None:
-        self._check("fmi2FreeFMUstate", self._direct["fmi2FreeFMUstate"](
-            self._fmu.component, byref(state)))
+        status = self._c_free_state(self._handle, byref(state))
+        if status > _FMI2_WARNING:
+            self._check("fmi2FreeFMUstate", status)
 
     def close(self) -> None:
         """Terminate (if possible) and free the instance; never raises."""
         if self._fmu is None:
             return
         fmu, self._fmu = self._fmu, None
+        self._handle = None            # a call after this is an fmi2Error, not a crash
         if _LIVE.get(self.name) is self:
             del _LIVE[self.name]
         if self._fatal:

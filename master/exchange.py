@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .component import Component
+from .component import Component, RealBatch
 from .system import System
 
 
@@ -43,7 +43,9 @@ class Exchange:
             self.slices[n] = slice(offset, offset + len(wanted[n]))
             offset += len(wanted[n])
         self.values = np.zeros(offset)
-        self._reads = {n: components[n].batch([system.variable(n, v).vr for v in wanted[n]])
+        # each component's connected outputs are got straight into their slice of the table
+        self._reads = {n: RealBatch([system.variable(n, v).vr for v in wanted[n]],
+                                    out=self.values[self.slices[n]])
                        for n in components}
         self.write_inputs: dict[str, list[str]] = {}
         self.write_from: dict[str, np.ndarray] = {}
@@ -72,10 +74,9 @@ class Exchange:
         return self.write_inputs[comp].index(input_name)
 
     def read(self, name: str) -> None:
-        """One batched get of the connected outputs of ``name`` into the value table."""
-        batch = self._reads[name]
-        if batch.size:
-            self.values[self.slices[name]] = self.components[name].get(batch)
+        """One batched get of the connected outputs of ``name`` into the value table (its
+        slice is the batch's buffer: no copy)."""
+        self.components[name].get(self._reads[name])
 
     def inputs(self, name: str) -> np.ndarray:
         """The input buffer of ``name`` filled from the value table (ordered as
@@ -128,14 +129,28 @@ class Probe:
                 pos.append(k)
         self._table_pos = np.array(table_pos, dtype=int)
         self._table_idx = np.array(table_idx, dtype=int)
-        self._fetch = [(exchange.components[c], exchange.components[c].batch(vrs),
-                        np.array(pos, dtype=int)) for c, (vrs, pos) in fetch.items()]
+        self._from_table = bool(table_pos)
+        #: per component fetched: (component, batch, positions or None); where the
+        #: positions are a contiguous run the batch's buffer is that slice of the output
+        #: (no copy; positions None)
+        self._fetch = []
+        for c, (vrs, pos) in fetch.items():
+            comp = exchange.components[c]
+            first, last = pos[0], pos[-1] + 1
+            if pos == list(range(first, last)):
+                self._fetch.append((comp, RealBatch(vrs, out=self._out[first:last]), None))
+            else:
+                self._fetch.append((comp, RealBatch(vrs), np.array(pos, dtype=int)))
 
     def values(self) -> np.ndarray:
         """The values now [SI], in the order of the pairs (a buffer the next call
         overwrites)."""
         out = self._out
-        out[self._table_pos] = self.exchange.values[self._table_idx]
+        if self._from_table:
+            out[self._table_pos] = self.exchange.values[self._table_idx]
         for comp, batch, pos in self._fetch:
-            out[pos] = comp.get(batch)
+            if pos is None:
+                comp.get(batch)
+            else:
+                out[pos] = comp.get(batch)
         return out

@@ -149,8 +149,10 @@ class Execution:
             self.algorithm.step(t0 + k * h, h)
             self.steps = k + 1
             t = t0 + self.steps * h
-            reasons = [obs.after_step(self.steps, t, exchange) for obs in observers]
-            self.stop_reason = next((r for r in reasons if r is not None), None)
+            for obs in observers:         # every observer sees the step; the first names it
+                reason = obs.after_step(self.steps, t, exchange)
+                if reason is not None and self.stop_reason is None:
+                    self.stop_reason = reason
             if latch.hit and self.stop_reason is None:
                 self.interrupted = True
                 self.stop_reason = f"interrupted at t = {t:.6g} s"

@@ -134,8 +134,10 @@ class StopConditions(Observer):
         if not self._tests:
             return None
         now = self._probe.values()
-        hit = next((text for text, k, op, val in self._tests if op(now[k], val)), None)
-        return None if hit is None else f"stopped at t = {t:.6g} s: {hit}"
+        for text, k, op, val in self._tests:
+            if op(now[k], val):
+                return f"stopped at t = {t:.6g} s: {text}"
+        return None
 
 
 class Progress(Observer):

@@ -529,32 +529,33 @@ class ModelSlave(FastRealAccess, Fmi2Slave):
         return mask
 
     # -- FMU state -----------------------------------------------------------------------
-    def _get_fmu_state(self) -> dict:
-        return {
-            "pvals": dict(self._pvals),
-            "u": self._u.copy(), "y": self._y.copy(), "x": self._x.copy(),
-            "t": self._t, "dirty": self._dirty, "u_good": self._u_good.copy(),
-            "history": None if self._history is None else self._history.get_state(),
-            "discrete": None if self._model is None else self._model.discrete_state(),
-            "begun": self._begun,
-            "jacobian": getattr(self, "_jac", None),
-        }
+    def _get_fmu_state(self) -> tuple:
+        """The whole state as one tuple (``_set_fmu_state`` reads it by position: a tuple
+        is built and read faster than a dict, on every step of an implicit solve): the
+        parameters, inputs, outputs, continuous state, time [s], outputs-stale flag, inputs
+        of the last good point, input history, the model's discrete state, whether it has
+        its start point, the Rosenbrock-W Jacobian.  The arrays are copies: ``_u`` is set
+        in place by fmi2SetReal."""
+        return (dict(self._pvals), self._u.copy(), self._y.copy(), self._x.copy(), self._t,
+                self._dirty, self._u_good.copy(),
+                None if self._history is None else self._history.get_state(),
+                None if self._model is None else self._model.discrete_state(),
+                self._begun, getattr(self, "_jac", None))
 
-    def _set_fmu_state(self, state: dict) -> None:
-        self._pvals = dict(state["pvals"])
-        self._u = np.array(state["u"], dtype=float)
-        self._y = np.array(state["y"], dtype=float)
-        self._x = np.array(state["x"], dtype=float)
-        self._t = float(state["t"])
-        self._dirty = bool(state["dirty"])
-        self._u_good = np.array(state.get("u_good", self._u), dtype=float)
+    def _set_fmu_state(self, state: tuple) -> None:
+        """Restore a state of ``_get_fmu_state`` (its arrays copied again: the state may be
+        restored once more)."""
+        pvals, u, y, x, t, dirty, u_good, history, discrete, begun, jac = state
+        self._pvals = dict(pvals)
+        self._u, self._y, self._x, self._u_good = u.copy(), y.copy(), x.copy(), u_good.copy()
+        self._t, self._dirty = t, dirty
         # the diagnostics counters keep counting across a restore: they measure work done
-        if self._history is not None and state["history"] is not None:
-            self._history.set_state(state["history"])
+        if self._history is not None and history is not None:
+            self._history.set_state(history)
         if self._model is not None:
-            self._model.set_discrete_state(state.get("discrete"))
-        self._begun = bool(state.get("begun", False))
-        self._jac = state.get("jacobian")
+            self._model.set_discrete_state(discrete)
+        self._begun = begun
+        self._jac = jac
 
     @staticmethod
     def _fmu_state_to_bytes(state: dict) -> bytes:
