@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from railcosim.fmus.testing.oscillator import exact_solution
 from railcosim.master import Scenario
@@ -216,7 +217,6 @@ def test_an_implicit_method_with_the_assemblys_jacobian_matches_the_exact_soluti
 
 
 def test_unknown_or_impossible_solver_settings_are_refused(tmp_path):
-    import pytest
     from railcosim.master.errors import ScenarioError
 
     with pytest.raises(ScenarioError, match="jacobian 'exact' is not one of assembly, scipy"):
@@ -267,3 +267,26 @@ def test_end_step_settles_only_the_inputs_of_the_models_with_a_discrete_state():
             for key in sa["y_over_q_mean"]:
                 assert np.array_equal(np.asarray(sa["y_over_q_mean"][key]),
                                       np.asarray(sb["y_over_q_mean"][key]))
+
+
+@pytest.mark.slow
+def test_the_default_tolerance_keeps_the_peak_guiding_force_of_the_flange_impact(tmp_path):
+    """DOP853 at the default rtol 1e-6 against the reference before issue 13 (rtol 1e-8):
+    the leading wheelset's peak guiding force through the first flange impacts of the 4.6 mm
+    defect case (about 65 kN at 0.42 s) within 0.01 % (measured 2.6e-5 %), with fewer
+    right-hand sides."""
+    from railcosim.master import load_scenario
+
+    runs = []
+    for rtol in (1e-6, 1e-8):
+        sc = load_scenario("y32_defect_4.6mm.toml")
+        sc.simulation.stop_time = 0.5
+        sc.output.signals = ["bogie.axle1.left.guiding_force", "bogie.axle1.right.guiding_force"]
+        sc.output.decimation = 1
+        kw = {} if rtol == 1e-6 else {"rtol": 1e-8, "atol": 1e-10}
+        runs.append(simulate_monolithic(sc, tmp_path / f"r{rtol:g}", **kw))
+    peaks = [float(np.max(np.maximum(r.results[sc.output.signals[0]],
+                                     r.results[sc.output.signals[1]]))) for r in runs]
+    assert peaks[1] > 50e3                       # through the flange impacts
+    assert peaks[0] == pytest.approx(peaks[1], rel=1e-4)
+    assert runs[0].algorithm_stats["rhs_calls"] < 0.8 * runs[1].algorithm_stats["rhs_calls"]
