@@ -221,9 +221,11 @@ DOSTEP_H = 5e-4        #: [s] the default scenario's communication step
 
 def dostep_child(dosteps: int) -> dict:
     """CPU us per doStep of every ``DOSTEP`` case in this process (``--dostep-child``)."""
+    import importlib
+
+    from railcosim.fmus.common import fmu_base
     from railcosim.fmus.common.fmu_base import ModelSlave
     from railcosim.master.build import PRODUCT_FMUS
-    import importlib
     sc = load_scenario(str(ROOT / CASES["default"][0]))
     comps = {c.name: c for c in sc.components}
     out = {}
@@ -241,7 +243,7 @@ def dostep_child(dosteps: int) -> dict:
         c0 = time.process_time()
         _dosteps(slave, u0, 20, dosteps)
         out[f"{name} {label}"] = (time.process_time() - c0) / dosteps * 1e6
-    return out
+    return {"source": fmu_base.__file__, "us": out}
 
 
 def _dosteps(slave, u0: np.ndarray, k0: int, n: int) -> None:
@@ -262,12 +264,17 @@ def measure_dostep(repeat: int, dosteps: int, baseline: str | None) -> None:
     if baseline:
         modes.append(("before", baseline, {}))
     runs: dict[str, list[dict]] = {m[0]: [] for m in modes}
+    sources: dict[str, str] = {}
     for _ in range(repeat):
         for label, python, env in modes:
             done = subprocess.run([python, str(Path(__file__).resolve()), "--dostep-child",
                                    "--dosteps", str(dosteps)], env={**os.environ, **env},
                                   capture_output=True, text=True, check=True)
-            runs[label].append(json.loads(done.stdout.strip().splitlines()[-1]))
+            result = json.loads(done.stdout.strip().splitlines()[-1])
+            sources.setdefault(label, result["source"])
+            runs[label].append(result["us"])
+    if baseline and sources["before"] == sources["compiled loop"]:
+        raise SystemExit(f"--baseline {baseline} runs this checkout's models")
     cases = list(runs[modes[0][0]][0])
     print(f"us CPU per doStep (H = {DOSTEP_H * 1e3:g} ms), median of {repeat}:")
     print(f"{'case':>26} " + " ".join(f"{m[0]:>14}" for m in modes))
