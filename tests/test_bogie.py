@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from railcosim.fmus.bogie import kernels as bogie_kernels
+from railcosim.fmus.bogie import model as bogie_model
 from railcosim.fmus.bogie.model import CoCoBogieModel, Y32BogieModel
 from railcosim.fmus.bogie.suspension import primary_matrices
 from railcosim.master import Scenario, load_scenario, simulate
@@ -120,25 +122,36 @@ def _run_with_y_over_q(m, high, start, end, step=0.01, to=8.0):
     """Outputs of the bogie ``m`` held at its centred equilibrium while it runs ``to`` [m] of
     track in steps of ``step`` [m], the leading left wheel's Y/Q set to ``high`` between
     ``start`` and ``end`` [m] of track (its own Y/Q elsewhere), each point accepted
-    (``end_step``) after its outputs are read, as the FMU does."""
-    evaluate = m.contact.evaluate
+    (``end_step``) after its outputs are read, as the FMU does.
+
+    The Y/Q is replaced where the outputs kernel computes it: ``kernels.bogie_outputs``
+    runs as its plain Python function (``py_func`` when compiled; its compiled callees
+    stay compiled) with ``kernels.contact_diagnostics`` wrapped to overwrite that wheel's
+    Y/Q row after computing it, so the y_over_q output, the sliding mean, the flag and the
+    sample end_step adds all see the impact."""
     where = {"s": 0.0}
+    diagnostics = bogie_kernels.contact_diagnostics
+    calls = []
 
-    def with_impact(*args, **kwargs):
-        wheel = evaluate(*args, **kwargs)
+    def with_impact(forces, spin_torque, diag, side, nadal, unloaded, out):
+        flag = diagnostics(forces, spin_torque, diag, side, nadal, unloaded, out)
+        calls.append(1)
         if start - 1e-9 <= where["s"] <= end + 1e-9:
-            wheel.y_over_q = wheel.y_over_q.copy()
-            wheel.y_over_q[0] = high
-        return wheel
+            out[bogie_kernels.RESULT_ROWS.index("y_over_q"), 0] = high
+        return flag
 
-    m.contact.evaluate = with_impact
+    outputs = bogie_kernels.bogie_outputs
     x, u = m.initial_state(), m.default_inputs()
     rows = []
-    for k in range(int(round(to / step)) + 1):
-        where["s"] = k * step
-        t = where["s"] / m.speed
-        rows.append(m.outputs(t, x, u))
-        m.end_step(t, x, u)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(bogie_kernels, "contact_diagnostics", with_impact)
+        patch.setattr(bogie_model, "bogie_outputs", getattr(outputs, "py_func", outputs))
+        for k in range(int(round(to / step)) + 1):
+            where["s"] = k * step
+            t = where["s"] / m.speed
+            rows.append(m.outputs(t, x, u))
+            m.end_step(t, x, u)
+    assert len(calls) == len(rows)          # every outputs call went through the wrapper
     return np.array(rows)
 
 

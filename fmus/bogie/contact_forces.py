@@ -89,7 +89,9 @@ assert (len(WHEEL_ROWS), len(RAIL_ROWS)) == (N_WHEEL_ROWS, N_RAIL_ROWS)
 
 @dataclass
 class ContactResult:
-    """Everything the bogie needs from the contact, per wheel (ws1 L, ws1 R, ws2 L, ...)."""
+    """The contact's forces and diagnostics, per wheel (ws1 L, ws1 R, ws2 L, ...), of
+    :meth:`WheelRailContact.evaluate` (the bogie's outputs compute the same rows inside
+    ``kernels.bogie_outputs``)."""
 
     wheelset_forces: np.ndarray    # (n_wheels, 5): x, y, z forces [N], roll, yaw moments [N.m]
     spin_torque: np.ndarray        # [N.m] about the axle on each wheel
@@ -107,10 +109,6 @@ class ContactResult:
     xi_sp: np.ndarray
     rolling_radius: np.ndarray
     unloaded: bool                 # a tread normal force below the unloading limit
-    # set by the bogie model from its running-mean states (Y/Q over a length of track):
-    y_over_q_mean: np.ndarray | None = None
-    nadal_ratio_mean: np.ndarray | None = None
-    derailed: bool = False
     #: the (len(kernels.RESULT_ROWS), n_wheels) array of ``contact_evaluate`` whose rows the
     #: per-wheel fields above are (views)
     rows: np.ndarray | None = None

@@ -13,6 +13,7 @@ import numpy as np
 from ..common import carbody_bogie as cb
 from ..common.model import Variable
 from ..common.wheel_rail import SIDES, vehicle_inputs
+from .kernels import RESULT_ROWS
 from .suspension import FRAME_DOF, WHEELSET_DOF
 
 RAIL_INPUTS = (
@@ -39,7 +40,8 @@ CARBODY_INPUTS = tuple(
      f"{d[0].upper()}{d[1:]}, from the car body (used when speed.source = 'carbody')")
     for n, u, d in cb.TRAIN_MOTION)
 
-#: per-wheel outputs: name, unit, description, field of ``ContactResult``
+#: per-wheel outputs: name, unit, description, row of ``kernels.RESULT_ROWS`` (the same field
+#: of ``contact_forces.ContactResult``) or "y_over_q_mean" (the sliding mean)
 WHEEL_OUTPUTS = (
     ("force_lateral", "N", "Lateral force of the {side} wheel of axle {i} on its rail (+y: left)",
      "rail_force_lateral"),
@@ -128,7 +130,7 @@ class BogieInterface:
             outs += [Variable(f"axle{i}.{n}", u, d.format(i=i))
                      for n, u, d in AXLE_TRACTION_OUTPUTS]
         # the frame's motion for the car body (``carbody_bogie.FRAME_MOTION``): positions,
-        # then rates, in the order of the states (``assemble_outputs``)
+        # then rates, in the order of the states (``_output_gather``)
         n_frame = len(FRAME_DOF)
         outs += [Variable(cb.frame_motion_name(n), u, f"Frame {d} (from static equilibrium)")
                  for n, u, d in cb.FRAME_MOTION[:n_frame]]
@@ -147,7 +149,7 @@ class BogieInterface:
         self.output_specs = tuple(outs)
 
         # index arrays of the hot path: inputs per wheel (ws1 L, ws1 R, ws2 L, ...), outputs
-        # gathered from one source vector (assemble_outputs)
+        # gathered from one source vector (``kernels.bogie_outputs``)
         axle = np.repeat(np.arange(nw) * per_axle_in, 2)      # first input of each wheel's axle
         rail = axle + np.tile([0, len(RAIL_INPUTS)], nw)     # first input of each wheel's rail
         self._rail_index = np.array([rail + k for k in range(len(RAIL_INPUTS))]
@@ -160,31 +162,41 @@ class BogieInterface:
         assert self._output_index.size == len(self.output_specs)
 
     def _output_gather(self) -> np.ndarray:
-        """Positions in the source vector of ``assemble_outputs`` of every output.
+        """Positions in the source vector of ``kernels.bogie_outputs`` of every output.
 
         Source: speed, position, derailment, max_nadal_ratio, friction coefficient, then
-        each field of ``WHEEL_OUTPUTS`` for all wheels, then q (from the equilibrium), v and
-        the accelerations, then each row of ``AXLE_TRACTION_OUTPUTS`` for all axles.
+        each row of ``kernels.RESULT_ROWS`` for all wheels, then every wheel's sliding mean
+        of Y/Q, then q (from the equilibrium), v and the accelerations, then each row of
+        ``AXLE_TRACTION_OUTPUTS`` for all axles.
         """
-        nw, nf = self.nw, len(WHEEL_OUTPUTS)
+        nw = self.nw
         nwh = 2 * nw
         nq = len(FRAME_DOF) + (len(WHEELSET_DOF) + 2) * nw
         fields = 5                # after speed, position, derailment, max Y/Q, friction
-        q0 = fields + nf * nwh
+        mean0 = fields + len(RESULT_ROWS) * nwh
+        q0 = mean0 + nwh
         v0, a0 = q0 + nq, q0 + 2 * nq
         t0 = q0 + 3 * nq
+        row = {f: fields + RESULT_ROWS.index(f) * nwh for f in RESULT_ROWS}
+        row["y_over_q_mean"] = mean0
         ws = len(FRAME_DOF)
         order = [0, 1]
         for i in range(nw):
             for w in (2 * i, 2 * i + 1):
-                order += [fields + f * nwh + w for f in range(nf)]
+                order += [row[f] + w for *_, f in WHEEL_OUTPUTS]
             first = ws + len(WHEELSET_DOF) * i
             order += [q0 + first + d for d in range(len(WHEELSET_DOF))]
             order.append(a0 + first + 1)   # lateral acceleration of wheelset i
             order += [t0 + f * nw + i for f in range(len(AXLE_TRACTION_OUTPUTS))]
         order += [q0 + d for d in range(ws)] + [v0 + d for d in range(ws)]   # frame
         order += [a0 + 1, 2, 3, 4]   # frame lateral acceleration, derailment, max Y/Q, mu
-        return np.array(order)
+        return np.array(order, dtype=np.int64)
+
+    @property
+    def output_gather(self) -> np.ndarray:
+        """The positions of every output in the source vector of ``kernels.bogie_outputs``
+        (``_output_gather``'s docstring)."""
+        return self._output_index
 
     # -- inputs --------------------------------------------------------------------------
     def rails(self, u: np.ndarray) -> np.ndarray:
@@ -214,16 +226,3 @@ class BogieInterface:
     def wheel_drive_torques(self, u: np.ndarray) -> np.ndarray:
         """Half the drive torque of its wheelset on each wheel [N.m]."""
         return u[self._drive_index] / 2.0
-
-    # -- outputs -------------------------------------------------------------------------
-    def assemble_outputs(self, model, motion, x, acc, wheel, traction) -> np.ndarray:
-        """Output vector from the running ``motion`` (speed [m/s], position [m], friction
-        coefficient [1]), the state, the accelerations, the contact result and the
-        (len(AXLE_TRACTION_OUTPUTS), n_wheelsets) traction rows."""
-        speed, position, mu = motion
-        head = [speed, position, float(wheel.derailed), float(wheel.nadal_ratio_mean.max()), mu]
-        # the offset is zero on the velocities: x - offset holds q (from equilibrium) and v
-        qv = (x - model.equilibrium)[:2 * model.n_q]
-        source = np.concatenate([head] + [getattr(wheel, f) for *_, f in WHEEL_OUTPUTS]
-                                + [qv, acc, traction.reshape(-1)])
-        return source[self._output_index]

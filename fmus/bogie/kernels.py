@@ -36,6 +36,7 @@ import numpy as np
 from ..common.adhesion import curtius_kniffler
 from ..common.contact import point_contact_data, table_interval
 from ..common.creep import creep_force
+from ..common.criteria import sliding_mean_with
 from ..common.kernels import kernel
 from ..common.units import GRAVITY
 
@@ -460,23 +461,22 @@ RESULT_ROWS = ("force_x", "force_y", "force_z", "moment_roll", "moment_yaw", "sp
 
 
 @kernel
-def contact_evaluate(wheels, rails, speed, curvature, mu, ci, cr, tables, nadal, unloaded,
-                     out):
-    """:func:`contact_wheels` and the diagnostics of every wheel into ``out``
-    (len(RESULT_ROWS), n_wheels): the rail forces (the opposite of the wheel's), the guiding
-    force Y = -s F_y (outwards), the vertical load Q, Y / max(Q, 1 N), Y/Q over the Nadal
-    limit ``nadal``, the flange contact flag (``contact_forces.WheelRailContact.evaluate``).
+def contact_diagnostics(forces, spin_torque, diag, side, nadal, unloaded, out):
+    """The rows :data:`RESULT_ROWS` of every wheel into ``out`` (len(RESULT_ROWS),
+    n_wheels) from :func:`contact_wheels`' ``forces``, ``spin_torque`` and ``diag``: the
+    generalised forces and spin torque, the rail forces (the opposite of the wheel's), the
+    guiding force Y = -s F_y (outwards, ``side`` s = +1 left, -1 right), the vertical load
+    Q, Y / max(Q, 1 N), Y/Q over the Nadal limit ``nadal``, the flange contact flag, the
+    tread's creepages and rolling radius (``contact_forces.WheelRailContact.evaluate``).
     Returns True when a tread normal force is below ``unloaded`` [N] (a wheel unloaded)."""
-    nwh = out.shape[1]
-    forces = out[0:5]
-    diag = np.empty((len(DIAG_ROWS), nwh))
-    contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, tables, forces, out[5], diag)
-    side = cr[N_CR:N_CR + nwh]
     any_unloaded = False
-    for w in range(nwh):
+    for w in range(out.shape[1]):
+        for r in range(5):
+            out[r, w] = forces[r, w]
+        out[5, w] = spin_torque[w]
         if diag[0, w] < unloaded:
             any_unloaded = True
-        fy, fz = out[1, w], out[2, w]
+        fy, fz = forces[1, w], forces[2, w]
         out[6, w] = -fy
         out[7, w] = -fz
         out[8, w] = diag[0, w]
@@ -491,6 +491,22 @@ def contact_evaluate(wheels, rails, speed, curvature, mu, ci, cr, tables, nadal,
         for r in range(4):
             out[15 + r, w] = diag[2 + r, w]
     return any_unloaded
+
+
+@kernel
+def contact_evaluate(wheels, rails, speed, curvature, mu, ci, cr, tables, nadal, unloaded,
+                     out):
+    """:func:`contact_wheels` and :func:`contact_diagnostics` of every wheel into ``out``
+    (len(RESULT_ROWS), n_wheels); True when a wheel is unloaded (its tread normal force
+    below ``unloaded`` [N])."""
+    nwh = out.shape[1]
+    forces = np.empty((5, nwh))
+    spin_torque = np.empty(nwh)
+    diag = np.empty((len(DIAG_ROWS), nwh))
+    contact_wheels(wheels, rails, speed, curvature, mu, ci, cr, tables, forces, spin_torque,
+                   diag)
+    return contact_diagnostics(forces, spin_torque, diag, cr[N_CR:N_CR + nwh], nadal,
+                               unloaded, out)
 
 
 @kernel
@@ -516,3 +532,95 @@ def traction_rows(x, n_q, spin_index, x_index, result, mu, r0, macro_creepage):
         rows[3, i] = abs(tractive) / max(mu * load, 1.0)
         rows[4, i] = 1.0 if abs(creepage) > macro_creepage else 0.0
     return rows
+
+
+#: Fields of the float output constants ``orr`` of :func:`bogie_outputs` [SI].
+OR_FIELDS = ("nadal", "unloaded", "r0", "macro_creepage", "mean_length")
+
+
+@kernel
+def bogie_outputs(t, x, u, mi, mr, ci, cr, tables, work, oi, orr, mean_s, mean_a, mean_v,
+                  mean_first, mean_position, result, y):
+    """Every output of the bogie at (t [s], x, u) into ``y``, in one call; returns the
+    rates [velocities, accelerations] of :func:`bogie_rates` (computed on the way).
+
+    The contact of :func:`bogie_rates` (left in ``work``) gives the diagnostics of every
+    wheel (:func:`contact_diagnostics` into ``result``, (len(RESULT_ROWS), n_wheels), kept
+    there for ``end_step``); the sliding mean of Y/Q (``criteria.sliding_mean_with``) has
+    the buffer (``mean_s``, ``mean_a``, ``mean_v``, ``mean_first``) and the present Y/Q as
+    its newest sample, at the track distance run: the newest sample's plus |position -
+    ``mean_position``| (the position [m] of the newest sample; 0 before any); the
+    derailment flag (a wheel unloaded, or a mean over the Nadal limit), the largest Nadal
+    ratio of the means, the traction rows (:func:`traction_rows`).  ``oi`` (int64) holds
+    the output gather (len(y)) into the source vector of ``interface.BogieInterface.
+    output_gather`` (its docstring), then the spin positions per wheel and the wheelsets'
+    x positions; ``orr`` the :data:`OR_FIELDS`."""
+    rates = bogie_rates(t, x, u, mi, mr, ci, cr, tables, work)
+    _, arrays, scratch = model_layout(mi, mr, work)
+    equilibrium = arrays[0]
+    forces, spin_torque, diag, point = scratch[3], scratch[4], scratch[5], scratch[6]
+    nw, nq = mi[0], mi[1]
+    nwh = 2 * nw
+    speed, position, mu = point[0], point[1], point[2]
+    nadal = orr[0]
+    unloaded = contact_diagnostics(forces, spin_torque, diag, cr[N_CR:N_CR + nwh], nadal,
+                                   orr[1], result)
+    # the sliding mean of Y/Q with the present point as its newest sample (not accepted)
+    n = mean_s.shape[0]
+    distance = mean_s[n - 1] + abs(position - mean_position) if n else 0.0
+    mean = np.empty(nwh)
+    sliding_mean_with(mean_s, mean_a, mean_v, mean_first, orr[4], distance, result[12], mean)
+    ratio = mean / nadal
+    derailed = unloaded
+    for w in range(nwh):
+        if ratio[w] > 1.0:
+            derailed = True
+    n_out = y.shape[0]
+    traction = traction_rows(x, nq, oi[n_out:n_out + nwh], oi[n_out + nwh:n_out + nwh + nw],
+                             result, mu, orr[2], orr[3])
+    # the source vector of the gather: head, result rows, means, q and v, accelerations,
+    # traction rows
+    n_rows = result.shape[0]
+    source = np.empty(5 + (n_rows + 1) * nwh + 3 * nq + traction.size)
+    source[0] = speed
+    source[1] = position
+    source[2] = 1.0 if derailed else 0.0
+    source[3] = np.max(ratio)
+    source[4] = mu
+    o = 5
+    for r in range(n_rows):
+        for w in range(nwh):
+            source[o] = result[r, w]
+            o += 1
+    for w in range(nwh):
+        source[o] = mean[w]
+        o += 1
+    for r in range(2 * nq):        # q from the equilibrium (zero on the velocities) and v
+        source[o] = x[r] - equilibrium[r]
+        o += 1
+    for r in range(nq):
+        source[o] = rates[nq + r]
+        o += 1
+    for r in range(traction.shape[0]):
+        for i in range(nw):
+            source[o] = traction[r, i]
+            o += 1
+    for k in range(n_out):
+        y[k] = source[oi[k]]
+    return rates
+
+
+@kernel
+def bogie_y_over_q(t, x, u, mi, mr, ci, cr, tables, work, out):
+    """Every wheel's Y/Q at (t [s], x, u) into ``out`` (n_wheels): :func:`bogie_rates`,
+    then the guiding force over the vertical load as :func:`contact_diagnostics` computes
+    it; returns the track position [m] of the bogie centre (``end_step`` at a point the
+    outputs were not evaluated at)."""
+    bogie_rates(t, x, u, mi, mr, ci, cr, tables, work)
+    _, _, scratch = model_layout(mi, mr, work)
+    forces, point = scratch[3], scratch[6]
+    side = cr[N_CR:N_CR + out.shape[0]]
+    for w in range(out.shape[0]):
+        guiding = -side[w] * forces[1, w]
+        out[w] = guiding / max(forces[2, w], 1.0)
+    return point[1]

@@ -63,8 +63,9 @@ from ..common.model import Model, Parameter, ParameterError, StateGroup, Variabl
 from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
 from .interface import RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
-from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, bogie_derivatives, bogie_rates,
-                      friction, model_layout, motion, pack, traction_rows, work_size)
+from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, OR_FIELDS, RESULT_ROWS,
+                      bogie_derivatives, bogie_outputs, bogie_rates, bogie_y_over_q,
+                      friction, model_layout, motion, pack, work_size)
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
 from .suspension import FRAME_DOF, WHEELSET_DOF, primary_matrices
 
@@ -103,11 +104,11 @@ class BogieModel(Model):
         self.n_q = N_FRAME + (N_WS + 2) * nw
         # the sliding mean of every wheel's Y/Q over the track run (discrete state: the
         # buffer, the position of its newest sample [m]; ``end_step``) and the last point
-        # the outputs evaluated, (t, x, u, position, Y/Q), for ``end_step`` to reuse
+        # the outputs evaluated, (t, x bytes, u bytes, position, rates), whose rates
+        # ``derivatives`` and whose position and Y/Q (in ``self._result``) ``end_step`` reuse
         self._y_over_q_mean = SlidingMean(p["derailment.y_over_q_length"], 2 * nw)
         self._mean_position = 0.0
         self._last_point = None
-        self._acc_key = None      # (t, x, u, accelerations) of the last outputs call
         self._friction_law = p["contact.friction_law"]
         self.contact = WheelRailContact(p, nw)
         self.io = BogieInterface(nw)
@@ -177,6 +178,15 @@ class BogieModel(Model):
         self.equilibrium = arrays[0]
         self._kernel_args = (self._mi, self._mr, *self.contact.kernel_arguments,
                              self._kernel_work)
+        # the outputs kernel's constants (``kernels.bogie_outputs``): the output gather, the
+        # spin positions per wheel and the wheelsets' x positions; OR_FIELDS
+        self._n_outputs = len(self.output_specs)
+        self._oi = pack(io.output_gather, self._ispin, self._ws_x, dtype=np.int64)
+        orr = {"nadal": self.contact.nadal, "unloaded": self.contact.unloaded,
+               "r0": self.contact.r0, "macro_creepage": p["slip.macro_creepage"],
+               "mean_length": self._y_over_q_mean.length}
+        self._or = pack([orr[k] for k in OR_FIELDS])
+        self._result = np.zeros((len(RESULT_ROWS), 2 * nw))   # the diagnostics, per wheel
 
     def _rates(self, t, x, u) -> np.ndarray:
         """[velocities, accelerations] at (t [s], x, u): one call of ``kernels.bogie_rates``,
@@ -543,10 +553,12 @@ class BogieModel(Model):
                                    self._kernel_work)
 
     def derivatives(self, t, x, u):
-        key = self._acc_key
-        if key is not None and key[0] == t and np.array_equal(key[1], x) \
-                and np.array_equal(key[2], u):
-            return key[3].copy()   # the rates ``outputs`` just computed at this point
+        last = self._last_point
+        if last is not None and last[0] == t:
+            x = np.ascontiguousarray(x, dtype=float)
+            u = np.ascontiguousarray(u, dtype=float)
+            if last[1] == x.tobytes() and last[2] == u.tobytes():
+                return last[4].copy()   # the rates ``outputs`` just computed at this point
         return self._rates(t, x, u)
 
     def _distance_run(self, position: float) -> float:
@@ -557,45 +569,40 @@ class BogieModel(Model):
         return self._y_over_q_mean.distance + abs(position - self._mean_position)
 
     def outputs(self, t, x, u):
-        rates = self._rates(t, x, u)
-        acc = rates[self.n_q:]
-        wheels, rails, k_wheel, *_, point = self._work
-        motion = (float(point[0]), float(point[1]), float(point[2]))
-        # the diagnostics through the contact's own API (the same kernel at the same point)
-        wheel = self.contact.evaluate(wheels, rails, motion[0], k_wheel, motion[2])
-        position = motion[1]
-        self._last_point = (t, np.array(x, dtype=float), np.array(u, dtype=float), position,
-                            wheel.y_over_q.copy())
+        """Every output at (t [s], x, u): one call of ``kernels.bogie_outputs`` (the rates,
+        the contact diagnostics, the sliding mean of Y/Q with the present point as its
+        newest sample, the derailment flag, the traction rows and the output vector)."""
+        x = np.ascontiguousarray(x, dtype=float)
+        u = np.ascontiguousarray(u, dtype=float)
+        y = np.empty(self._n_outputs)
+        rates = bogie_outputs(float(t), x, u, *self._kernel_args, self._oi, self._or,
+                              *self._y_over_q_mean.buffer, self._mean_position,
+                              self._result, y)
         # the derivatives at this very point need the same rates (the monolithic right-hand
-        # side asks for both): kept, keyed on the exact (t, x, u)
-        self._acc_key = (t, self._last_point[1], self._last_point[2], rates)
-        # the sliding mean with the present point as its newest sample (not yet accepted)
-        mean = self._y_over_q_mean.mean_with(self._distance_run(position), wheel.y_over_q)
-        wheel.y_over_q_mean = mean
-        wheel.nadal_ratio_mean = mean / self.contact.nadal
-        wheel.derailed = wheel.unloaded or bool((wheel.nadal_ratio_mean > 1.0).any())
-        return self.io.assemble_outputs(self, motion, x, acc, wheel,
-                                        self._traction(x, wheel, motion[2]))
+        # side asks for both) and end_step its position and Y/Q: kept, keyed on the exact
+        # (t, x, u)
+        self._last_point = (t, x.tobytes(), u.tobytes(), float(self._kernel_work[-2]), rates)
+        return y
 
     def end_step(self, t, x, u) -> None:
         """Add every wheel's Y/Q at the accepted point (t [s], x, u) to the sliding mean, at
         the track distance run there (that of the outputs just evaluated at the same point,
         reused)."""
+        x = np.ascontiguousarray(x, dtype=float)
+        u = np.ascontiguousarray(u, dtype=float)
         last = self._last_point
-        if (last is not None and last[0] == t and np.array_equal(last[1], x)
-                and np.array_equal(last[2], u)):
-            position, y_over_q = last[3], last[4]
+        if (last is not None and last[0] == t and last[1] == x.tobytes()
+                and last[2] == u.tobytes()):
+            position, y_over_q = last[3], self._result[12]
         else:
-            self._rates(t, x, u)
-            forces, point = self._work[3], self._work[-1]
-            position = float(point[1])
-            y_over_q = self.contact.y_over_q(forces)
+            y_over_q = np.empty(2 * self.n_wheelsets)
+            position = float(bogie_y_over_q(float(t), x, u, *self._kernel_args, y_over_q))
         self._y_over_q_mean.update(self._distance_run(position), y_over_q)
         self._mean_position = position
 
     def discrete_state(self) -> dict:
-        """The sliding mean's buffer (``SlidingMean.get_state``) and the track position [m]
-        of its newest sample."""
+        """The sliding mean's buffer (``SlidingMean.get_state``: its arrays shared, never
+        written in place) and the track position [m] of its newest sample."""
         return {"y_over_q_mean": self._y_over_q_mean.get_state(),
                 "position": self._mean_position}
 
@@ -608,14 +615,6 @@ class BogieModel(Model):
             return
         self._y_over_q_mean.set_state(state["y_over_q_mean"])
         self._mean_position = float(state["position"])
-
-    def _traction(self, x: np.ndarray, wheel, mu: float) -> np.ndarray:
-        """Rows of ``AXLE_TRACTION_OUTPUTS`` per wheelset: tractive force [N], slip velocity
-        [m/s], creepage [1], adhesion used [1], macro-slip flag [1] (``kernels.traction_rows``
-        on the rows of the contact result ``wheel``)."""
-        return traction_rows(np.asarray(x, dtype=float), self.n_q, self._ispin, self._ws_x,
-                             wheel.rows, float(mu), self.contact.r0,
-                             self.p["slip.macro_creepage"])
 
 
 class Y32BogieModel(BogieModel):

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .kernels import kernel
+
 #: [m] length of track over which EN 14363 averages Y/Q and Sigma Y ("2 m mean")
 MEAN_LENGTH = 2.0
 #: [N] constant term of Prud'homme's limit (10 kN)
@@ -107,6 +109,94 @@ def _check_length(length, who):
     return float(length)
 
 
+@kernel
+def sliding_appended(s, a, v, s_first, distance, values):
+    """The buffer (s (n,), a (n, m), v (n, m), s_first) of :class:`SlidingMean` with the
+    sample (``distance`` [m], ``values`` (m,)) added, as new arrays (the buffer's are not
+    written): the first sample starts the area at zero and sets s_first; a sample at the
+    newest distance (standstill) replaces the newest values and adds no area; a later one
+    adds the trapezoid 0.5 (v_newest + values) (distance - s_newest) (``_area_increments``).
+    The distance must not be behind the newest (the caller checks)."""
+    n, m = a.shape
+    if n == 0:
+        s2 = np.empty(1)
+        s2[0] = distance
+        v2 = np.empty((1, m))
+        for k in range(m):
+            v2[0, k] = values[k]
+        return s2, np.zeros((1, m)), v2, distance
+    last = s[n - 1]
+    if distance == last:                       # standstill: no area, the value replaced
+        v2 = v.copy()
+        for k in range(m):
+            v2[n - 1, k] = values[k]
+        return s, a, v2, s_first
+    s2 = np.empty(n + 1)
+    a2 = np.empty((n + 1, m))
+    v2 = np.empty((n + 1, m))
+    s2[:n] = s
+    a2[:n] = a
+    v2[:n] = v
+    s2[n] = distance
+    for k in range(m):
+        a2[n, k] = a[n - 1, k] + 0.5 * (v[n - 1, k] + values[k]) * (distance - last)
+        v2[n, k] = values[k]
+    return s2, a2, v2, s_first
+
+
+@kernel
+def window_mean(s, a, v, s_first, length, out):
+    """The trailing mean over ``length`` [m] at the newest sample of the (non-empty) buffer
+    (s, a, v, s_first) into ``out`` (m,): ``_window_means`` at one point written out with
+    scalars (the same operations in the same order, so the same bits)."""
+    n, m = a.shape
+    s_now = s[n - 1]
+    start = max(s_now - length, s_first)
+    span = s_now - start
+    if length == 0.0 or not span > 0.0:
+        for k in range(m):
+            out[k] = v[n - 1, k]
+        return
+    # the last sample at or before the start (searchsorted right, minus one), within
+    # 0 ... n - 2
+    j = 0
+    while j < n - 2 and s[j + 1] <= start:
+        j += 1
+    if n > 1:
+        s0 = s[j]
+        gap = s[j + 1] - s0
+        w = (start - s0) / gap if gap > 0.0 else 0.0
+        for k in range(m):
+            v0 = v[j, k]
+            a_start = a[j, k] + (start - s0) * (v0 + 0.5 * w * (v[j + 1, k] - v0))
+            out[k] = (a[n - 1, k] - a_start) / span
+    else:
+        for k in range(m):
+            out[k] = (a[n - 1, k] - a[j, k]) / span
+
+
+@kernel
+def sliding_mean_with(s, a, v, s_first, length, distance, values, out):
+    """The mean at the sample (``distance`` [m], ``values``) added to the buffer (s, a, v,
+    s_first), into ``out``, the buffer unchanged (:meth:`SlidingMean.mean_with`)."""
+    s2, a2, v2, first = sliding_appended(s, a, v, s_first, distance, values)
+    window_mean(s2, a2, v2, first, length, out)
+
+
+@kernel
+def sliding_update(s, a, v, s_first, length, distance, values):
+    """The buffer (s, a, v, s_first) after adding the sample and dropping the samples no
+    window reaches any more: it keeps the last one at or before the newest distance minus
+    ``length`` (for the interpolation at the window's start) and those after it."""
+    s2, a2, v2, first = sliding_appended(s, a, v, s_first, distance, values)
+    n = s2.shape[0]
+    edge = s2[n - 1] - length
+    keep = 0
+    while keep < n - 1 and s2[keep + 1] <= edge:
+        keep += 1
+    return s2[keep:], a2[keep:], v2[keep:], first
+
+
 class SlidingMean:
     """EN 14363's trailing sliding mean over ``length`` [m] of track of ``n_signals`` signals,
     fed as a run advances: :meth:`update` with the distance run [m] and the signals after each
@@ -123,9 +213,16 @@ class SlidingMean:
     Memory stays bounded however long the run: a buffer of (distance, cumulative area,
     values) samples keeps those in the window plus the last one at or before its start (for the
     interpolation there); a sample at the same distance as the newest (standstill) replaces
-    its value instead of adding a sample.  :meth:`get_state` and :meth:`set_state` save and
-    restore it all as plain arrays (an FMU's get/set FMU state).  :func:`sliding_mean` is
-    the same arithmetic over a whole record (``_window_means``).
+    its value instead of adding a sample.  :func:`sliding_mean` is the same arithmetic over
+    a whole record (``_window_means``).
+
+    The arithmetic is the compiled kernels :func:`sliding_update` and :func:`window_mean`
+    (issue 13: the bogie FMU updates its mean after every step and saves it with every FMU
+    state).  The buffer's arrays are never written in place: every update makes new ones, so
+    :meth:`get_state` hands them out and :meth:`set_state` takes them without copying (a
+    saved state is never changed by the mean that saved it; whoever holds one must not
+    write into its arrays either).  :attr:`buffer` is (s, a, v, s_first), for a kernel that
+    evaluates the mean itself (the bogie's outputs).
 
     Parameters
     ----------
@@ -138,90 +235,84 @@ class SlidingMean:
     def __init__(self, length: float = MEAN_LENGTH, n_signals: int = 1):
         self.length = _check_length(length, "SlidingMean")
         self.n_signals = int(n_signals)
-        self._s = np.zeros(0)                       # [m] distances of the samples kept
-        self._a = np.zeros((0, self.n_signals))     # cumulative areas at them
-        self._v = np.zeros((0, self.n_signals))     # the values at them
-        self._s_first = 0.0                         # [m] distance of the first sample
+        #: (distances of the samples kept [m] (n,), cumulative areas at them (n, m), the
+        #: values at them (n, m), distance of the first sample [m])
+        self.buffer = (np.zeros(0), np.zeros((0, self.n_signals)),
+                       np.zeros((0, self.n_signals)), 0.0)
 
     def __len__(self) -> int:
         """Number of samples kept in the buffer."""
-        return len(self._s)
+        return len(self.buffer[0])
 
-    def _appended(self, distance: float, values) -> tuple:
-        """The buffer (s, a, v, s_first) with the sample (distance, values) added, the
-        buffer unchanged."""
-        v = np.asarray(values, dtype=float).reshape(1, self.n_signals)
-        s = float(distance)
-        if not len(self._s):
-            return np.array([s]), np.zeros((1, self.n_signals)), v, s
-        last = self._s[-1]
-        if s < last:
-            raise ValueError(f"SlidingMean: distance = {s!r} m is behind the last sample's "
-                             f"{last!r} m; the distance run must be non-decreasing")
-        if s == last:                               # standstill: no area, the value replaced
-            return self._s, self._a, np.concatenate((self._v[:-1], v)), self._s_first
-        a = self._a[-1:] + _area_increments(last, self._v[-1:], s, v)
-        return (np.concatenate((self._s, [s])), np.concatenate((self._a, a)),
-                np.concatenate((self._v, v)), self._s_first)
-
-    def _mean_of(self, s, a, v, s_first) -> np.ndarray:
-        """The mean at the newest sample of the buffer (s, a, v): ``_window_means`` at one
-        point, written out with scalars (the same operations in the same order, so the same
-        bits, about ten times faster than the general form)."""
-        if self.length == 0.0:
-            return v[-1].copy()
-        s_now = float(s[-1])
-        start = max(s_now - self.length, s_first)
-        span = s_now - start
-        if not span > 0.0:
-            return v[-1].copy()
-        j = min(max(int(np.searchsorted(s, start, side="right")) - 1, 0), max(len(s) - 2, 0))
-        if len(s) > 1:
-            s0 = float(s[j])
-            gap = float(s[j + 1]) - s0
-            w = (start - s0) / gap if gap > 0.0 else 0.0
-            v0 = v[j]
-            a_start = a[j] + (start - s0) * (v0 + 0.5 * w * (v[j + 1] - v0))
-        else:
-            a_start = a[j]
-        return (a[-1] - a_start) / span
+    def _values(self, values) -> np.ndarray:
+        v = np.asarray(values, dtype=float)
+        if v.shape != (self.n_signals,) or not v.flags.c_contiguous:
+            v = np.ascontiguousarray(v.reshape(self.n_signals))
+        return v
 
     def update(self, distance: float, values) -> None:
         """Add the sample of the signals ``values`` at the distance run ``distance`` [m]
         (non-decreasing; ValueError otherwise) and drop the samples no window reaches now."""
-        s, a, v, s_first = self._appended(distance, values)
-        # keep the last sample at or before the window's start s - length
-        keep = max(int(np.searchsorted(s, s[-1] - self.length, side="right")) - 1, 0)
-        self._s, self._a, self._v, self._s_first = s[keep:], a[keep:], v[keep:], s_first
+        s, a, v, s_first = self.buffer
+        distance = float(distance)
+        if len(s) and distance < s[-1]:
+            raise ValueError(f"SlidingMean: distance = {distance!r} m is behind the last "
+                             f"sample's {float(s[-1])!r} m; the distance run must be "
+                             "non-decreasing")
+        self.buffer = sliding_update(s, a, v, s_first, self.length, distance,
+                                     self._values(values))
 
     def mean(self) -> np.ndarray:
         """The sliding mean of each signal at the newest sample (zeros before any)."""
-        if not len(self._s):
-            return np.zeros(self.n_signals)
-        return self._mean_of(self._s, self._a, self._v, self._s_first)
+        out = np.zeros(self.n_signals)
+        if len(self.buffer[0]):
+            window_mean(*self.buffer, self.length, out)
+        return out
 
     def mean_with(self, distance: float, values) -> np.ndarray:
         """The sliding mean that :meth:`update` with this sample, then :meth:`mean`, would
         give (to the bit), leaving the buffer as it is: the mean at a point not yet
         accepted (an FMU's outputs between steps)."""
-        return self._mean_of(*self._appended(distance, values))
+        s, a, v, s_first = self.buffer
+        distance = float(distance)
+        if len(s) and distance < s[-1]:
+            raise ValueError(f"SlidingMean: distance = {distance!r} m is behind the last "
+                             f"sample's {float(s[-1])!r} m; the distance run must be "
+                             "non-decreasing")
+        out = np.empty(self.n_signals)
+        sliding_mean_with(s, a, v, s_first, self.length, distance, self._values(values), out)
+        return out
 
     @property
     def distance(self) -> float:
         """Distance [m] of the newest sample (0 before any)."""
-        return float(self._s[-1]) if len(self._s) else 0.0
+        s = self.buffer[0]
+        return float(s[-1]) if len(s) else 0.0
 
     def get_state(self) -> dict:
-        """The buffer as plain arrays (copies): ``set_state`` restores it exactly."""
-        return {"s": self._s.copy(), "a": self._a.copy(), "v": self._v.copy(),
-                "s_first": np.array(self._s_first)}
+        """The buffer as plain arrays, ``s``, ``a``, ``v`` and the float ``s_first``
+        (shared, not copied: never written in place, class docstring); ``set_state``
+        restores it exactly."""
+        s, a, v, s_first = self.buffer
+        return {"s": s, "a": a, "v": v, "s_first": s_first}
 
     def set_state(self, state: dict) -> None:
-        """Restore a buffer saved by :meth:`get_state`."""
-        self._s = np.array(state["s"], dtype=float)
-        self._a = np.array(state["a"], dtype=float).reshape(-1, self.n_signals)
-        self._v = np.array(state["v"], dtype=float).reshape(-1, self.n_signals)
-        self._s_first = float(state["s_first"])
+        """Restore a buffer saved by :meth:`get_state` (its arrays taken as they are when
+        they are float arrays of the buffer's shapes, else converted)."""
+        s, a, v = state["s"], state["a"], state["v"]
+        m = self.n_signals
+        try:      # get_state's arrays (also through pickle): taken as they are
+            fast = (s.dtype.char == a.dtype.char == v.dtype.char == "d"
+                    and a.shape == v.shape == (s.shape[0], m) and s.ndim == 1
+                    and s.flags.c_contiguous and a.flags.c_contiguous
+                    and v.flags.c_contiguous)
+        except AttributeError:
+            fast = False
+        if not fast:
+            s = np.array(s, dtype=float).reshape(-1)
+            a = np.array(a, dtype=float).reshape(-1, m)
+            v = np.array(v, dtype=float).reshape(-1, m)
+        self.buffer = (s, a, v, float(state["s_first"]))
 
 
 def sliding_mean(distance, values, length=MEAN_LENGTH):
