@@ -21,11 +21,30 @@ prints per case and variant:
   ``--out``), and the largest difference of the leading wheelset's lateral displacement
   to the reference's, relative to the reference's largest value;
 - the CPU time of the run [s] (``time.process_time``, median of ``--repeat``, variants
-  run alternately).
+  run alternately);
+- the mean trials per step by phase (``PHASES``: before the defect, on the tread, flange
+  contact of the 4.6 mm case, its limit cycle after 0.6 s), and the largest and RMS
+  differences of the guiding force [N] and lateral displacement [m] histories to the
+  reference's.
 
-Measured (0.6 s, FMUs of 90c7e1c, a busy 2-core machine; ``--variants old,default,"default
-rtol 1e-5"``): trials per step 3.04 / 2.35 / 2.15 on the 2.1 mm case and 4.21 / 3.31 / 2.95
-on the 4.6 mm case; Jacobian builds 9 / 2 / 1 and 41 / 12 / 11; peak guiding force
+Measured with the effect criterion (the default since ba7045f; ``--variants
+old,residual,default --repeat 3``, 0.6 s): trials per step 3.04 / 2.35 / 1.95 on the
+2.1 mm case (by phase 0-0.1-0.35-0.6 s: 1.11 / 1.11 / 1.11, 3.13 / 2.35 / 1.97,
+3.72 / 2.86 / 2.28), 4.21 / 3.31 / 2.53 on the 4.6 mm case (1.11 / 1.11 / 1.11,
+3.77 / 2.79 / 2.24, 5.89 / 4.71 / 3.38); CPU 0.97 / 0.76 / 0.68 s and 1.29 / 1.08 / 0.93 s;
+peak guiding force +0.034 / +0.034 / +0.030 % and +0.202 % for all three; RMS guiding
+force difference 65.08 / 65.08 / 65.07 N and 1524.67 / 1524.67 / 1524.74 N, RMS lateral
+2.927e-6 / 2.927e-6 / 2.920e-6 m and 1.292e-5 m for all three.  3 s of the 4.6 mm case
+(``--stop 3 --variants residual,default``): 4.48 / 3.17 trials per step (0.6-3 s: 4.77 /
+3.33), RMS guiding force 3161.3 / 3164.4 N, RMS lateral 1.791e-4 / 1.788e-4 m, peak
++0.202 % both, CPU 18.4 / 9.7 s (one run each).  Looser effect tolerances save little and
+cost accuracy (0.6 s, 4.6 mm case, effect_rtol 1e-3 / 1e-2 / 3e-2: 2.29 / 2.12 / 2.07
+trials per step, peak +0.22 / +0.44 / +3.3 %).
+
+Measured before the effect criterion (0.6 s, FMUs of 90c7e1c, a busy 2-core machine;
+``--variants old,default,"default rtol 1e-5"``, default then what ``residual`` is now):
+trials per step 3.04 / 2.35 / 2.15 on the 2.1 mm case and 4.21 / 3.31 / 2.95 on the
+4.6 mm case; Jacobian builds 9 / 2 / 1 and 41 / 12 / 11; peak guiding force
 +0.034 % and +0.202 % against the monolithic reference and lateral error 1.65e-3 and
 3.97e-3 for all three.  By phase of the 4.6 mm case (default): 1.46 trials per step before
 the defect, 2.83 on the tread, 5.32 in deep flange contact (0.40-0.50 s), where a Jacobian
