@@ -59,6 +59,13 @@ class Exchange:
             if n in components:
                 self._writes[n] = components[n].batch(
                     [system.variable(n, c.input).vr for c in conns])
+        #: per component: its inputs' sources as one slice of the table where they are a
+        #: contiguous run in order (one component feeding another, as bogie and track),
+        #: else None (a gather by ``write_from``)
+        self._runs: dict[str, slice | None] = {}
+        for n, idx in self.write_from.items():
+            run = idx.size and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size))
+            self._runs[n] = slice(int(idx[0]), int(idx[0]) + idx.size) if run else None
 
     def index(self, comp: str, output: str) -> int:
         """Position of the connected output ``comp.output`` in the value table (any other
@@ -82,7 +89,11 @@ class Exchange:
         """The input buffer of ``name`` filled from the value table (ordered as
         ``write_inputs[name]``); ``send(name)`` sets what it holds."""
         batch = self._writes[name]
-        np.take(self.values, self.write_from[name], out=batch.values)   # no temporary
+        run = self._runs[name]
+        if run is not None:
+            batch.values[:] = self.values[run]          # a view: no temporary
+        else:
+            np.take(self.values, self.write_from[name], out=batch.values)
         return batch.values
 
     def send(self, name: str) -> None:
