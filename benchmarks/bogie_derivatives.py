@@ -5,7 +5,10 @@
 
 Prints the median CPU time (``time.process_time``) [us] per ``derivatives`` and per
 ``outputs`` call of ``Y32BogieModel`` and ``CoCoBogieModel`` (median over R repeats of N
-calls each; conical profile unless ``--profile table``) at two states:
+calls each; conical profile unless ``--profile table``), and of what a bogie FMU runs per
+doStep besides its integration (``step``: outputs and ``end_step`` at an accepted point
+0.5 ms after the last, the sliding mean's update; ``save``/``restore``: the discrete state
+of an FMU state, ``discrete_state``/``set_discrete_state``) at two states:
 
 * centred: the static equilibrium on a centred track (tread contact only);
 * flange: the first wheelset past its left flange clearance by 1.9 mm, the others by 1.4 mm,
@@ -71,14 +74,46 @@ def load(package: str, cls: str, profile: str):
     return getattr(importlib.import_module(f"{package}.bogie.model"), cls)(params)
 
 
+#: the calls whose results are compared with the baseline's (the others return nothing)
+EVALUATIONS = ("derivatives", "outputs")
+#: [s] between the accepted points of ``step``: a 0.5 ms communication step
+STEP_TIME = 5e-4
+
+
+def step_calls(model) -> dict[str, object]:
+    """What a bogie FMU runs per doStep besides its integration, as f(t, x, u): ``step``,
+    the outputs and ``end_step`` at an accepted point STEP_TIME after the last (the
+    sliding mean's update; from the second repeat on its buffer holds the whole 2 m
+    window), ``save`` and ``restore``, the discrete state of an FMU state
+    (``discrete_state``, ``set_discrete_state``)."""
+    clock = [0.0]
+
+    def step(_t, x, u):
+        clock[0] += STEP_TIME
+        model.outputs(clock[0], x, u)
+        model.end_step(clock[0], x, u)
+
+    saved = [model.discrete_state()]
+
+    def save(_t, x, u):
+        saved[0] = model.discrete_state()
+
+    def restore(_t, x, u):
+        model.set_discrete_state(saved[0])
+
+    return {"step": step, "save": save, "restore": restore}
+
+
 def calls(package: str, profile: str) -> dict[str, tuple]:
     """(function, x, u) per 'model/state/call' label."""
     out = {}
     for cls in MODELS:
         model = load(package, cls, profile)
         for state, (x, u) in states(model).items():
-            for name in ("derivatives", "outputs"):
+            for name in EVALUATIONS:
                 out[f"{cls}/{state}/{name}"] = (getattr(model, name), x, u)
+            for name, fn in step_calls(model).items():
+                out[f"{cls}/{state}/{name}"] = (fn, x, u)
     return out
 
 
@@ -125,6 +160,8 @@ def main() -> None:
         sys.path.insert(0, str(args.baseline.resolve().parent))
         base = calls(args.baseline.name, args.profile)
         for label, (fn, x, u) in base.items():
+            if label.rsplit("/", 1)[1] not in EVALUATIONS:
+                continue
             new = functions[label][0](0.1, x, u)
             old = fn(0.1, x, u)
             rel = np.max(np.abs(new - old)) / max(np.max(np.abs(old)), 1e-300)

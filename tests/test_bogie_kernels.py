@@ -41,13 +41,43 @@ def _disagreement(a, b):
     return diff.max() / scale, np.max(diff / np.maximum(np.abs(b), FLOOR * scale))
 
 
+#: cases run through a sequence of accepted points (``_sequence``)
+SEQUENCES = ("y32-curve-flange", "y32-slow", "coco-table")
+
+
+def _sequence(name, t, x, u, n=30, dt=5e-4) -> np.ndarray:
+    """The outputs at ``n`` accepted points ``dt`` [s] apart from (t, x, u), the state
+    oscillating about x (every coordinate by up to 0.2 mm or mrad, every rate by up to
+    0.02 m/s or rad/s: Y/Q varies and the sliding mean's buffer fills, 2 m of track at
+    66 m/s being 60 points), each point's outputs then ``end_step`` as an FMU's doStep
+    does; every other point's ``end_step`` without its outputs first (the kernel away
+    from the outputs' point)."""
+    model = cases.build(name)
+    rng = np.random.default_rng(5)
+    nq = model.n_q
+    dx = np.concatenate((rng.normal(0.0, 2e-4, nq), rng.normal(0.0, 2e-2, nq)))
+    rows = []
+    for k in range(n + 1):
+        tk = float(t) + k * dt
+        xk = x + np.sin(0.7 * k) * dx
+        if k % 2 and k < n:
+            model.end_step(tk, xk, u)
+        else:
+            rows.append(model.outputs(tk, xk, u))
+            model.end_step(tk, xk, u)
+    return np.array(rows)
+
+
 def _evaluate_at(points) -> dict[str, np.ndarray]:
-    """Derivatives and outputs of every case at the stored points (fresh models each)."""
+    """Derivatives and outputs of every case at the stored points (fresh models each), and
+    the outputs of the ``SEQUENCES`` cases along their sequences."""
     out = {}
     for name in cases.CASES:
         t, x, u = (points[f"{name}/{k}"] for k in ("t", "x", "u"))
         out[f"{name}/derivatives"] = cases.build(name).derivatives(float(t), x, u)
         out[f"{name}/outputs"] = cases.build(name).outputs(float(t), x, u)
+        if name in SEQUENCES:
+            out[f"{name}/sequence"] = _sequence(name, t, x, u)
     return out
 
 
@@ -88,6 +118,7 @@ def test_compiled_and_interpreted_agree(tmp_path, reference, here):
     env = {**os.environ, "RAILCOSIM_NUMBA": "0"}
     subprocess.run([sys.executable, "-c", script], check=True, env=env, cwd=tmp_path)
     interpreted = np.load(out)
+    assert all(np.isfinite(v).all() for v in here.values())   # NaN would compare as agreeing
     worst = {k: _disagreement(here[k], interpreted[k]) for k in here}
     bad = {k: v for k, v in worst.items() if max(v) > 1e-12}
     assert not bad, json.dumps({k: list(v) for k, v in bad.items()})
@@ -162,3 +193,72 @@ def test_one_kernel_call_per_derivative(monkeypatch):
         assert len(calls) == 1
         kernel, arguments = m.derivatives_kernel
         np.testing.assert_array_equal(kernel(*arguments, x, u), dx)
+
+
+def test_outputs_are_one_kernel_call_and_end_step_reuses_them(monkeypatch):
+    """``outputs`` is one call of ``kernels.bogie_outputs`` (no contact evaluated beside
+    it); ``end_step`` at the outputs' point evaluates nothing, elsewhere one
+    ``kernels.bogie_y_over_q``; either way the sliding mean gets the same sample (the
+    outputs after it bitwise equal)."""
+    from railcosim.fmus.bogie import contact_forces
+    from railcosim.fmus.bogie import model as bogie_model
+    counts = {"bogie_outputs": 0, "bogie_rates": 0, "bogie_y_over_q": 0}
+    for fname in counts:
+        original = getattr(bogie_model, fname)
+
+        def counted(*a, _f=original, _n=fname):
+            counts[_n] += 1
+            return _f(*a)
+        monkeypatch.setattr(bogie_model, fname, counted)
+
+    def refused(*a, **k):
+        raise AssertionError("the contact evaluated beside the outputs kernel")
+    monkeypatch.setattr(contact_forces.WheelRailContact, "evaluate", refused)
+    for name in ("y32-curve-flange", "coco-default"):
+        a, b = cases.build(name), cases.build(name)
+        t, x, u = cases.point(name, a)
+        for k in range(5):
+            tk = t + 1e-3 * k
+            for key in counts:
+                counts[key] = 0
+            a.outputs(tk, x, u)
+            a.end_step(tk, x, u)
+            assert counts == {"bogie_outputs": 1, "bogie_rates": 0, "bogie_y_over_q": 0}
+            b.end_step(tk, x, u)                 # its last outputs were 0.5 ms earlier
+            assert counts["bogie_y_over_q"] == 1 and counts["bogie_outputs"] == 1
+            ya, yb = a.outputs(tk + 5e-4, x, u), b.outputs(tk + 5e-4, x, u)
+            np.testing.assert_array_equal(ya, yb)
+            # the derivatives at the outputs' point are the outputs' rates, not evaluated
+            dx = b.derivatives(tk + 5e-4, x, u)
+            assert counts["bogie_rates"] == 0
+            np.testing.assert_array_equal(dx, cases.build(name).derivatives(tk + 5e-4, x, u))
+
+
+def test_a_saved_discrete_state_is_not_changed_by_later_steps():
+    """The sliding mean's buffer is shared with the saved state, not copied: later steps
+    must leave the saved arrays as they were, and restoring the state (also through
+    pickle, as an FMU's serialised state) gives the outputs of then, bitwise."""
+    import copy
+    import pickle
+    name = "y32-curve-flange"
+    m = cases.build(name)
+    t, x, u = cases.point(name, m)
+    for k in range(40):
+        m.outputs(t + 5e-4 * k, x, u)
+        m.end_step(t + 5e-4 * k, x, u)
+    saved = m.discrete_state()
+    frozen = copy.deepcopy(saved)
+    blob = pickle.dumps(saved)
+    then = m.outputs(t + 0.02, x, u)
+    for k in range(40, 100):
+        m.outputs(t + 5e-4 * k, x, u)
+        m.end_step(t + 5e-4 * k, x, u)
+    for key, value in frozen["y_over_q_mean"].items():
+        np.testing.assert_array_equal(saved["y_over_q_mean"][key], value)
+    assert not np.array_equal(m.outputs(t + 0.02, x, u), then)   # the mean moved on
+    for state in (saved, pickle.loads(blob)):
+        m.set_discrete_state(state)
+        np.testing.assert_array_equal(m.outputs(t + 0.02, x, u), then)
+        m.end_step(t + 0.02, x, u)                # and the restored state goes on alike
+        m.set_discrete_state(state)
+        np.testing.assert_array_equal(m.outputs(t + 0.02, x, u), then)
