@@ -31,7 +31,16 @@ conditions (what ``railcosim.master.simulate`` runs), and prints medians of:
   model work: the outputs are current, and a put does not evaluate them), and from them
   the FMI calls' cost per trial (one get and one put per component, a save per step and a
   restore per trial after a step's first).  These are hot-loop figures: inside a run,
-  between the models' work, the same calls cost more.
+  between the models' work, the same calls cost more;
+* the wall time of the whole run (set-up included) and the master + FMI share of it (the
+  whole run's wall time less the FMUs' own ``diagnostics.model_time``, over it);
+* with ``--breakdown``, one more run in which every ``Component`` call, the ``Exchange``
+  and ``Probe`` calls, the observers' ``after_step``, the recorder's ``record`` and every
+  method of the algorithm's class (and the functions of its module) are wrapped with
+  ``time.process_time``: the exclusive CPU time of each per trial [us] (its callees' and
+  the wrappers' own cost subtracted, the wrapper's cost calibrated on an empty method),
+  largest first.  The wrappers add about 1 us per call, so the run is slower; the figures
+  say where the master's per-trial time goes, inside a real run.
 
 Only the public master API is used, so the same file measures an older commit (copy it into
 a worktree of that commit and run it with that worktree's environment).
@@ -40,7 +49,9 @@ a worktree of that commit and run it with that worktree's environment).
 from __future__ import annotations
 
 import argparse
+import inspect
 import statistics
+import sys
 import tempfile
 import time
 from contextlib import contextmanager
@@ -48,9 +59,12 @@ from pathlib import Path
 
 from railcosim.cli import DEFAULT_SCENARIO
 from railcosim.master import load_scenario, load_system
+from railcosim.master.algorithms import algorithm_class
 from railcosim.master.component import Component
+from railcosim.master.exchange import Exchange, Probe
 from railcosim.master.execution import Execution
 from railcosim.master.observers import Observer, Recording, StopConditions, recorded_signals
+from railcosim.master.recorder import CsvRecorder
 
 
 class CallClock(Observer):
@@ -131,6 +145,101 @@ def timed_do_steps():
         Component.do_step = original
 
 
+class ExclusiveClock:
+    """Exclusive CPU time [s] and call count per wrapped function: the time between entry
+    and exit less that of the wrapped functions it called and their wrappers' own cost
+    (``overhead`` [s] per call, calibrated by ``calibrate``).  ``wrap`` replaces an
+    attribute of a class or module; ``restore`` puts every original back."""
+
+    def __init__(self):
+        self.time: dict[str, float] = {}
+        self.calls: dict[str, int] = {}
+        self.overhead = 0.0
+        self._stack = [0.0]
+        self._saved: list[tuple[object, str, object]] = []
+
+    def wrap(self, owner, name: str, label: str) -> None:
+        original = owner.__dict__[name]
+        if isinstance(original, (staticmethod, classmethod)) or not callable(original):
+            return
+        clock, stack, cpu = self, self._stack, time.process_time
+
+        def timed(*args, **kwargs):
+            stack.append(0.0)
+            c0 = cpu()
+            try:
+                return original(*args, **kwargs)
+            finally:
+                elapsed = cpu() - c0
+                inner = stack.pop()
+                clock.time[label] = clock.time.get(label, 0.0) + elapsed - inner
+                clock.calls[label] = clock.calls.get(label, 0) + 1
+                stack[-1] += elapsed + clock.overhead
+
+        self._saved.append((owner, name, original))
+        setattr(owner, name, timed)
+
+    def wrap_all(self, owner, prefix: str) -> None:
+        """Every function defined in the class or module ``owner`` itself."""
+        for name, value in list(vars(owner).items()):
+            func = value.__func__ if isinstance(value, (staticmethod, classmethod)) else value
+            if inspect.isfunction(func) and func.__module__ == getattr(
+                    owner, "__module__", getattr(owner, "__name__", None)) and name != "__init__":
+                self.wrap(owner, name, f"{prefix}.{name}")
+
+    def calibrate(self, n: int = 100000) -> None:
+        """The cost of one wrapped call seen by its caller: a wrapped method calling an
+        empty wrapped method, its exclusive time per call."""
+        class Empty:
+            def inner(self):
+                pass
+
+            def outer(self):
+                self.inner()
+
+        self.wrap(Empty, "inner", "inner")
+        self.wrap(Empty, "outer", "outer")
+        obj = Empty()
+        for _ in range(n):
+            obj.outer()
+        self.overhead = self.time["outer"] / n
+        self.time.clear()
+        self.calls.clear()
+        for owner, name, original in self._saved[-2:]:
+            setattr(owner, name, original)
+        del self._saved[-2:]
+
+    def restore(self) -> None:
+        for owner, name, original in reversed(self._saved):
+            setattr(owner, name, original)
+        self._saved.clear()
+
+
+def breakdown(path: Path, stop: float) -> tuple[ExclusiveClock, int]:
+    """One run as ``measure`` with the ``ExclusiveClock`` on the master's per-trial path:
+    the clock (exclusive CPU time [s] and calls per function) and the trials."""
+    sc = load_scenario(path)
+    clock = ExclusiveClock()
+    clock.calibrate()
+    for cls in (Component, Exchange, Probe):
+        for name in ("do_step", "get", "put", "get_state", "set_state", "free_state",
+                     "read", "inputs", "send", "write", "values"):
+            if name in vars(cls):
+                clock.wrap(cls, name, f"{cls.__name__}.{name}")
+    for cls in (Recording, StopConditions):
+        clock.wrap(cls, "after_step", f"{cls.__name__}.after_step")
+    clock.wrap(CsvRecorder, "record", "CsvRecorder.record")
+    algorithm = algorithm_class(sc.simulation.algorithm)
+    clock.wrap_all(algorithm, algorithm.__name__)
+    module = sys.modules[algorithm.__module__]
+    clock.wrap_all(module, module.__name__.rsplit(".", 1)[-1])
+    try:
+        result = measure(path, stop)
+    finally:
+        clock.restore()
+    return clock, result["trials"]
+
+
 def measure(path: Path, stop: float, calls: int = 0) -> dict:
     """One run of the scenario at ``path`` for ``stop`` [s] as ``simulate`` runs it."""
     sc = load_scenario(path)
@@ -138,7 +247,7 @@ def measure(path: Path, stop: float, calls: int = 0) -> dict:
     system = load_system(sc)        # builds missing FMUs (not timed)
     out = Path(tempfile.mkdtemp(prefix="railcosim_overhead_"))
     with timed_do_steps() as do_step_cpu:
-        cpu0 = time.process_time()
+        cpu0, wall0 = time.process_time(), time.perf_counter()
         execution = Execution(system, sc.simulation)
         clock = StepClock(system)
         observers = [Recording(out / "results.csv", system,
@@ -149,7 +258,7 @@ def measure(path: Path, stop: float, calls: int = 0) -> dict:
         if calls:
             observers.append(call_clock)     # after the clock: not part of the steps' time
         execution.run(observers)
-        cpu = time.process_time() - cpu0
+        cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
     if not execution.completed:
         raise SystemExit(f"{path}: the run failed: {execution.error}")
     model_wall = sum(clock.model1[n] - clock.model0[n] for n in system.names)
@@ -157,7 +266,8 @@ def measure(path: Path, stop: float, calls: int = 0) -> dict:
     trials = execution.stats().get("trials", steps)
     step_cpu, step_wall = clock.cpu1 - clock.cpu0, clock.wall1 - clock.wall0
     master_cpu, master_wall = step_cpu - do_step_cpu[0], step_wall - model_wall
-    return {"cpu": cpu, "step_cpu": step_cpu, "step_wall": step_wall,
+    return {"cpu": cpu, "wall": wall, "run_master_wall_share": (wall - model_wall) / wall,
+            "step_cpu": step_cpu, "step_wall": step_wall,
             "do_step_cpu": do_step_cpu[0], "model_wall": model_wall,
             "master_cpu": master_cpu, "master_cpu_share": master_cpu / step_cpu,
             "master_wall_share": master_wall / step_wall,
@@ -174,6 +284,8 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--calls", type=int, default=2000,
                         help="repetitions of each FMI call timed at the end (0: none)")
+    parser.add_argument("--breakdown", action="store_true",
+                        help="one more run with the per-function exclusive CPU times")
     args = parser.parse_args()
     runs = [measure(args.scenario, args.stop, args.calls) for _ in range(args.repeat)]
 
@@ -185,6 +297,9 @@ def main() -> None:
           f"{r0['steps']} steps of {args.stop:g} s, median of {args.repeat} runs")
     print(f"  CPU time, whole run              {med('cpu'):7.3f} s "
           f"(CPU real-time factor {r0['steps'] * r0['h'] / med('cpu'):.3f})")
+    print(f"  wall time, whole run             {med('wall'):7.3f} s "
+          f"(master + FMI {100 * med('run_master_wall_share'):.1f} % of it: the wall time less "
+          f"the FMUs' diagnostics.model_time)")
     print(f"  CPU time, communication steps    {med('step_cpu'):7.3f} s")
     print(f"  CPU time in doStep (the models)  {med('do_step_cpu'):7.3f} s "
           f"(their own clock, diagnostics.model_time: {med('model_wall'):.3f} s wall)")
@@ -207,6 +322,21 @@ def main() -> None:
         print(f"  of which FMI calls per trial   {1e6 * per_trial:7.1f} us CPU (the call costs "
               f"above: a get and a put per component, a save per step, a restore per "
               f"further trial)")
+
+
+    if args.breakdown:
+        clock, trials = breakdown(args.scenario, args.stop)
+        times, counts = clock.time, clock.calls
+        print(f"  exclusive CPU per trial [us] ({trials} trials; wrapper cost "
+              f"{1e6 * clock.overhead:.2f} us per call subtracted):")
+        rest = 0.0
+        for label, t in sorted(times.items(), key=lambda kv: -kv[1]):
+            if label == "Component.do_step":
+                continue
+            rest += t
+            print(f"    {label:40s} {1e6 * t / trials:7.2f}  ({counts[label]} calls, "
+                  f"{1e6 * t / counts[label]:.2f} us each)")
+        print(f"    {'sum (the doStep calls excluded)':40s} {1e6 * rest / trials:7.2f}")
 
 
 if __name__ == "__main__":
