@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 
 from railcosim.master import Results, Scenario, load_system, simulate
-from railcosim.master.component import Component, description_for
+from railcosim.master.component import Component, RealBatch, description_for
 from railcosim.master.errors import ComponentError
+from railcosim.master.exchange import Exchange
 from railcosim.master.execution import Execution
 from railcosim.master.observers import Observer, Recording, StopConditions, recorded_signals
 
@@ -159,3 +160,55 @@ def test_the_fast_real_access_changes_no_result(fmu_dir, tmp_path, monkeypatch):
         texts.append((out / "results.csv").read_bytes())
     assert texts[0] == texts[1]
     assert len(texts[0].splitlines()) == 22           # the header and 21 rows
+
+
+def test_a_batch_on_an_external_buffer_fills_it_in_place_and_refuses_a_bad_one(fmu_dir):
+    """``RealBatch(vrs, out=...)``: a get lands in the given array itself (a slice of a
+    larger table here, as the exchange's value table), no other element touched; a buffer
+    of the wrong length, type or layout is refused naming what it must be."""
+    comp = Component("m2_buf", description_for(fmu_dir / "OscillatorCoupling.fmu"))
+    variables = comp.description.variables
+    try:
+        comp.instantiate(0.0)
+        comp.set_parameters(M2)
+        comp.exit_initialization()
+        comp.do_step(0.0, 1e-3)
+        vrs = [variables["force"].vr, variables["x"].vr]
+        table = np.full(5, -7.0)
+        batch = RealBatch(vrs, out=table[1:3])
+        assert comp.get(batch) is batch.values and np.shares_memory(batch.values, table)
+        assert list(table[1:3]) == comp.get_reals(vrs)
+        assert table[0] == table[3] == table[4] == -7.0
+        for bad in (np.zeros(3), np.zeros(2, dtype=np.float32), np.zeros(4)[::2]):
+            with pytest.raises(ValueError, match="C-contiguous float64 array of 2 values"):
+                RealBatch(vrs, out=bad)
+    finally:
+        comp.close()
+
+
+def test_the_exchange_reads_into_its_table_and_copies_contiguous_inputs_as_a_slice(
+        fmu_dir):
+    """The connected outputs are got straight into the value table (the read batch's
+    buffer is its slice); inputs fed by one contiguous run of the table are filled by a
+    slice copy, others by a gather, with the same values as ``write_from`` gives."""
+    sc = two_masses("gauss-seidel", 0.01, 0.05)
+    system = load_system(sc, fmu_dir)
+    comps = {}
+    try:
+        for n in system.names:
+            comps[n] = Component(n, system.fmus[n])
+            comps[n].instantiate(0.0)
+            comps[n].set_parameters(M1 if n == "m1" else M2)
+            comps[n].exit_initialization()
+        ex = Exchange(system, comps)
+        ex.read_all()
+        for n in system.names:
+            batch = ex._reads[n]
+            assert np.shares_memory(batch.values, ex.values)
+            assert list(ex.values[ex.slices[n]]) == comps[n].get_reals(batch.vrs)
+            expected = ex.values[ex.write_from[n]]
+            assert list(ex.inputs(n)) == list(expected)
+        assert ex._runs["m2"] == slice(0, 2)      # m1.x, m1.v in order: one slice
+    finally:
+        for comp in comps.values():
+            comp.close()
