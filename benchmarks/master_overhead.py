@@ -17,10 +17,11 @@ conditions (what ``railcosim.master.simulate`` runs), and prints medians of:
   exchange).  The latter is wall-clock time: on a loaded machine (2 cores shared) it holds
   the preemption too and can exceed the CPU time of the run, so the CPU figures below
   subtract the former;
-* master + FMI [s]: the steps' CPU time - the doStep CPU time (the master's Python, fmpy,
-  the FMI export layer of the FMUs for get/set/state, state save/restore, the interface
-  iteration, recording), its share of the CPU time, and the share of the wall time
-  (the steps' wall time - ``diagnostics.model_time``);
+* master + FMI [s]: the steps' CPU time - the doStep CPU time - the doStep clock's own
+  cost (``wrapper_cost``, 0.3-0.5 us per doStep, calibrated on an empty method): the
+  master's Python, the FMI export layer of the FMUs for get/set/state, state
+  save/restore, the interface iteration, recording; its share of the CPU time, and the
+  share of the wall time (the steps' wall time - ``diagnostics.model_time``);
 * trials per communication step (doStep calls per FMU; ``algorithm_stats["trials"]`` of
   the implicit solve, one per step for the explicit schemes);
 * master + FMI per trial [us]: master + FMI / trials (CPU; the wall-clock figure beside);
@@ -124,21 +125,38 @@ class StepClock(Observer):
         self.model1 = self._model_times(exchange)
 
 
-@contextmanager
-def timed_do_steps():
-    """Within: the CPU time [s] of every ``Component.do_step`` summed in the yielded list's
-    only element (the class attribute wrapped, restored on exit)."""
-    total = [0.0]
-    original = Component.do_step
-
+def _timed(original, total: list):
+    """``original(self, t, h)`` with its CPU time [s] added to ``total[0]`` and the calls
+    counted in ``total[1]``."""
     def do_step(self, t, h):
         c0 = time.process_time()
         try:
             original(self, t, h)
         finally:
             total[0] += time.process_time() - c0
+            total[1] += 1
+    return do_step
 
-    Component.do_step = do_step
+
+def wrapper_cost(n: int = 100000) -> float:
+    """CPU time [s] one call of the ``_timed`` wrapper adds outside what it measures (its
+    call, the clock reads, the sums): measured around an empty method."""
+    total = [0.0, 0]
+    timed = _timed(lambda self, t, h: None, total)
+    c0 = time.process_time()
+    for _ in range(n):
+        timed(None, 0.0, 0.0)
+    return (time.process_time() - c0 - total[0]) / n
+
+
+@contextmanager
+def timed_do_steps():
+    """Within: the CPU time [s] of every ``Component.do_step`` summed in the yielded list's
+    first element, their number in its second (the class attribute wrapped, restored on
+    exit)."""
+    total = [0.0, 0]
+    original = Component.do_step
+    Component.do_step = _timed(original, total)
     try:
         yield total
     finally:
@@ -265,7 +283,9 @@ def measure(path: Path, stop: float, calls: int = 0) -> dict:
     steps = execution.steps
     trials = execution.stats().get("trials", steps)
     step_cpu, step_wall = clock.cpu1 - clock.cpu0, clock.wall1 - clock.wall0
-    master_cpu, master_wall = step_cpu - do_step_cpu[0], step_wall - model_wall
+    # the doStep clock's own cost is the benchmark's, not the master's
+    master_cpu = step_cpu - do_step_cpu[0] - do_step_cpu[1] * wrapper_cost()
+    master_wall = step_wall - model_wall
     return {"cpu": cpu, "wall": wall, "run_master_wall_share": (wall - model_wall) / wall,
             "step_cpu": step_cpu, "step_wall": step_wall,
             "do_step_cpu": do_step_cpu[0], "model_wall": model_wall,
