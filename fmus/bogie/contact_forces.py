@@ -283,7 +283,3 @@ class WheelRailContact:
         return ContactResult(out[:5].T, spin_torque, rail_lateral, rail_vertical, n_t, n_f,
                              guiding, load, y_over_q, nadal_ratio, flange_contact, xi_x, xi_y,
                              xi_sp, r_t, bool(unloaded), rows=out)
-
-    def y_over_q(self, forces: np.ndarray) -> np.ndarray:
-        """Y/Q of every wheel from its (5, n_wheels) generalised forces (``wheel_loads``)."""
-        return -self.side * forces[1] / np.maximum(forces[2], 1.0)

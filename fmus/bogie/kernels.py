@@ -25,6 +25,15 @@ their views inside the kernels (``WheelRailContact.kernel_arguments``,
   contact's arguments and results and the running point, left there for ``outputs``.
 
 Per wheel (ws1 L, ws1 R, ws2 L, ...) ``diag`` holds the rows :data:`DIAG_ROWS`.
+
+The outputs (``BogieModel.outputs``, evaluated after every doStep of the FMU) are one call
+too, :func:`bogie_outputs`: the rates, the diagnostics of the contact they just evaluated
+(:func:`contact_diagnostics`, the rows :data:`RESULT_ROWS`), the sliding mean of Y/Q with
+the present point as its newest sample (``criteria.sliding_mean_with`` on the buffer of
+``criteria.SlidingMean``), the derailment flag, the traction rows (:func:`traction_rows`)
+and the output vector by one gather; its own constants are ``oi`` (the gather, the spin
+and x positions) and ``orr`` (:data:`OR_FIELDS`).  ``end_step`` reuses the Y/Q and the
+position of the outputs at its point, or evaluates them with :func:`bogie_y_over_q`.
 """
 
 from __future__ import annotations

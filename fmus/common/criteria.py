@@ -2,7 +2,10 @@
 FMU's derailment indicator) and for the analysis (run summaries, curving, validation).
 
 Plain numpy and math, no FMI: the models import it (the build bundles ``fmus/common`` into
-every FMU), and so does ``railcosim.analysis``.  All quantities SI.
+every FMU), and so does ``railcosim.analysis``.  All quantities SI.  The online mean's
+arithmetic is compiled kernels (``common.kernels``: :func:`sliding_update`,
+:func:`window_mean`, :func:`sliding_mean_with`), which the bogie's outputs kernel calls
+too; interpreted they are the same functions.
 
 * :func:`nadal_limit`: the flange-climb limit of Y/Q (Nadal 1908).
 * :func:`prudhomme_limit`: the lateral force an axle may put on a ballasted track
