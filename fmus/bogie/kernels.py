@@ -467,6 +467,8 @@ RESULT_ROWS = ("force_x", "force_y", "force_z", "moment_roll", "moment_yaw", "sp
                "rail_force_lateral", "rail_force_vertical", "tread_normal", "flange_normal",
                "guiding", "vertical_load", "y_over_q", "nadal_ratio", "flange_contact",
                "xi_x", "xi_y", "xi_sp", "rolling_radius")
+#: The row of Y/Q in :data:`RESULT_ROWS`.
+Y_OVER_Q_ROW = RESULT_ROWS.index("y_over_q")
 
 
 @kernel
@@ -578,7 +580,8 @@ def bogie_outputs(t, x, u, mi, mr, ci, cr, tables, work, oi, orr, mean_s, mean_a
     n = mean_s.shape[0]
     distance = mean_s[n - 1] + abs(position - mean_position) if n else 0.0
     mean = np.empty(nwh)
-    sliding_mean_with(mean_s, mean_a, mean_v, mean_first, orr[4], distance, result[12], mean)
+    sliding_mean_with(mean_s, mean_a, mean_v, mean_first, orr[4], distance,
+                      result[Y_OVER_Q_ROW], mean)
     ratio = mean / nadal
     derailed = unloaded
     for w in range(nwh):

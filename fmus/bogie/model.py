@@ -64,7 +64,7 @@ from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
 from .interface import RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
 from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, OR_FIELDS, RESULT_ROWS,
-                      bogie_derivatives, bogie_outputs, bogie_rates, bogie_y_over_q,
+                      Y_OVER_Q_ROW, bogie_derivatives, bogie_outputs, bogie_rates, bogie_y_over_q,
                       friction, model_layout, motion, pack, work_size)
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
 from .suspension import FRAME_DOF, WHEELSET_DOF, primary_matrices
@@ -593,7 +593,7 @@ class BogieModel(Model):
         last = self._last_point
         if (last is not None and last[0] == t and last[1] == x.tobytes()
                 and last[2] == u.tobytes()):
-            position, y_over_q = last[3], self._result[12]
+            position, y_over_q = last[3], self._result[Y_OVER_Q_ROW]
         else:
             y_over_q = np.empty(2 * self.n_wheelsets)
             position = float(bogie_y_over_q(float(t), x, u, *self._kernel_args, y_over_q))
