@@ -76,16 +76,10 @@ class InputHistory:
 
     def _push(self, row: int, stamp: float, u: np.ndarray) -> None:
         """Append a point, the oldest dropped beyond ``order + 1``; a repeated stamp (a step
-        redone after a state restore) replaces the old value."""
-        stamps, values = self._stamps[row], self._values[row]
-        n = int(self._counts[row])
-        keep = [j for j in range(n) if stamps[j] != stamp][-self.order:] if self.order else []
-        m = len(keep)
-        stamps[:m] = stamps[keep]
-        values[:m] = values[keep]
-        stamps[m] = stamp
-        values[m] = u
-        self._counts[row] = m + 1
+        redone after a state restore) replaces the old value (:func:`push_point`)."""
+        self._counts[row] = push_point(self._stamps[row], self._values[row],
+                                       int(self._counts[row]), self.order, float(stamp),
+                                       np.ascontiguousarray(u, dtype=float))
 
     def kernel_arguments(self, u_now: np.ndarray) -> tuple:
         """The arguments of :func:`inputs_at` before ``tau``: ``inputs_at(*arguments, tau)``
@@ -112,6 +106,31 @@ class InputHistory:
             for j, (s, v) in enumerate(points):
                 self._stamps[row, j] = float(s)
                 self._values[row, j] = np.asarray(v, dtype=float)
+
+
+@kernel
+def push_point(stamps, values, count, order, stamp, u):
+    """Append the point (``stamp`` [s], ``u``) to the first ``count`` points of ``stamps``,
+    ``values`` (oldest first), in place: of the points with another stamp the last ``order``
+    are kept, moved to the front in their order, and the new point follows them.  Returns
+    the new count (at most ``order + 1``)."""
+    others = 0
+    for j in range(count):
+        if stamps[j] != stamp:
+            others += 1
+    skip = others - order if others > order else 0
+    m = 0
+    seen = 0
+    for j in range(count):
+        if stamps[j] != stamp:
+            if seen >= skip:            # m <= j: moving forward overwrites nothing kept
+                stamps[m] = stamps[j]
+                values[m, :] = values[j, :]
+                m += 1
+            seen += 1
+    stamps[m] = stamp
+    values[m, :] = u
+    return m + 1
 
 
 @kernel
