@@ -52,6 +52,20 @@ model of positions q and their rates v (``dq/dt = v``, ``dv/dt = a(q, v)``) from
 K = da/dq and C = da/dv of ``J = [[0, I], [K, C]]`` with one LU of the n_v x n_v matrix
 ``s I - C - K/s`` (s = 1/(h gamma)); :class:`DenseW` from any full ``J``.
 :func:`fd_columns` gives the finite-difference columns.
+
+The whole integration of one communication step is one compiled call where the model hands
+its derivatives kernel (``Model.derivatives_kernel``: dx/dt = kernel(*arguments, x, u)):
+:func:`integrate_explicit` and :func:`integrate_rosenbrock` run the step rules above
+(their compiled twins: the same source) over every internal step inside a kernel, the
+inputs interpolated there too (``input_history.inputs_at``) and each stage's linear solve
+by :func:`w_solve`; the W inverse stays memoised in Python per Jacobian and step length,
+and the finite-difference Jacobian stays in Python (measured: 155 us CPU per refresh of
+the Y32's damping block, once per 10 ms, shared by every trial: ~8 us per communication
+step of 0.5 ms against ~100 us per doStep, too little to compile).  The Python loop over
+the step rules with a Python right-hand side is the reference: the compiled loop gives its
+numbers bit for bit (tests/test_integrators.py).  What is left of a doStep is outside the
+loop: numba's dispatch of the loop costs ~10 us, most of it typing the two kernels passed
+as arguments (numba's Python ``typeof`` of a dispatcher, ~5 us each).
 """
 
 from __future__ import annotations
