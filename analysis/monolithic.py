@@ -29,6 +29,7 @@ does not set takes that model's value, when the assembly is built and whenever
 from __future__ import annotations
 
 import importlib
+import operator
 from dataclasses import dataclass, field
 from typing import Callable, Union
 
@@ -347,9 +348,9 @@ class Assembly:
         programs run); None for an algebraic loop."""
         lean = self.__dict__.get("_lean_cache")
         models = self.models
-        # the models by identity (the plan holds them: their ids stay theirs)
         if (lean is not None and lean.links is self.links and lean.n_links == len(self.links)
-                and lean.order == self.order and lean.model_ids == tuple(map(id, models))
+                and lean.order == self.order and len(lean.models) == len(models)
+                and all(map(operator.is_, lean.models, models))
                 and lean.driven_key == (self.__dict__.get("_driven_version", 0),
                                         len(self.driven))):
             return lean.plan
@@ -495,7 +496,6 @@ class _LeanPlan:
 
     def __init__(self, asm: Assembly, plan):
         self.models, self.order = tuple(asm.models), list(asm.order)
-        self.model_ids = tuple(map(id, self.models))
         self.links, self.n_links = asm.links, len(asm.links)
         self.driven_key = (asm.__dict__.get("_driven_version", 0), len(asm.driven))
         self.driven_models = {i for i, e in asm.driven.items() if e}
