@@ -30,7 +30,14 @@ a 2 ms run that builds, instantiates and compiles or loads everything (uncounted
 body's ``derivatives`` and ``outputs`` are wrapped to add up their CPU time and calls.
 Printed per mode (medians of the runs): the run's CPU [s] (less the wrappers' own cost,
 measured on an empty call), the car body's CPU [s] and share, and its CPU per call in the
-run [us].
+run [us].  Where the FMU integrates in a compiled loop (``fmu_base``: the model's
+``derivatives_kernel`` called from inside compiled code) the derivatives never pass through
+the method: they show 0 calls, and the share counts the outputs alone.
+
+Measured (busy 2-core machine, 2 s simulated, 3 runs per mode, ``--baseline`` ab6884b):
+ab6884b 17.07 s CPU per run, car body 0.791 s = 4.7 % (80000 derivatives at 8.00 us, 2005
+outputs at 75.3 us in the run); at a6a8828 compiled 1.75 s per run, the car body's outputs
+0.022 s (10.9 us per call; its derivatives inside the compiled loop).
 """
 
 from __future__ import annotations
