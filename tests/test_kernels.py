@@ -286,11 +286,13 @@ def test_after_the_builds_warm_up_a_fresh_fmu_instance_compiles_nothing(fmu_path
         {p.stem: True for p in used}
 
 
-def test_the_bogie_fmu_extracted_twice_into_an_empty_cache_compiles_once(fmu_paths, tmp_path):
-    fmu = fmu_paths["Y32Bogie"]
+def test_a_product_fmu_extracted_twice_into_an_empty_cache_compiles_once(fmu_paths, tmp_path):
+    """The rigid track, the product FMU of fewest kernels (the bogie's first use costs ~27 s
+    CPU: benchmarks/instantiation.py; every FMU after the warm-up: the test above)."""
+    fmu = fmu_paths["RigidTrack"]
     info = build.bundle(fmu)
     if not info.has_kernels:
-        pytest.skip("the bogie defines no kernels yet")
+        pytest.skip("the track defines no kernels yet")
     cache = tmp_path / "cache"
     env = _env(RAILCOSIM_CACHE_DIR=cache)
     first = json.loads(_python(RUN_FMUS, fmu, info.package, env=env).splitlines()[-1])
