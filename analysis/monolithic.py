@@ -621,9 +621,13 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
     at 11k-17k rhs/s); above, the accuracy does.  rtol 1e-6 keeps the peak guiding force
     within 5e-5 % of the 1e-8 solution (the target: 0.01 %) and every signal within 3.1e-5
     of its range, for half (2.1 mm) and 0.59 (4.6 mm) of its right-hand sides; 1e-5 still
-    holds the peak but not the signals (1.3e-3).  On the default scenario's own 0.3 s
-    (``python benchmarks/monolithic_rtf.py``, compiled bogie and track kernels, alternately):
-    7721 -> 4349 right-hand sides, real-time factor 0.39 -> 0.59-0.68.
+    holds the peak but not the signals (1.3e-3).  On the default scenario
+    (``python benchmarks/monolithic_rtf.py --stop 0.3`` and ``--stop 3.0``, the compiled
+    kernels of 01c2ea2, against ``--rtol 1e-8 --atol 1e-10`` alternately, CPU, medians of
+    3): 0 to 0.3 s 7721 -> 4349 right-hand sides, real-time factor 1.02 -> 1.62; the whole
+    3 s 101795 -> 49625, 0.78 -> 1.42 (about 42 us per right-hand side: the bogie's outputs
+    twice, 2 x 7 us, the track's and the derivatives 4, the assembly's own work about 5,
+    scipy's DOP853 about 11, the recording 7).
 
     ``method = "Radau"``, ``"BDF"`` or ``"LSODA"`` are there for stiffer models (LSODA with
     ``max_step``: started at the scenario's equilibrium, it otherwise steps over the
