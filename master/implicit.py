@@ -115,6 +115,7 @@ class ImplicitInterface:
             raise CosimError(f"implicit: effect_rtol = {effect_rtol!r} must be in (0, 1) "
                              "(relative tolerance of the forward outputs)")
         self.effect_rtol = effect_rtol
+        self._effect = criterion == "effect"
         self.skip_exogenous, self.broyden_first = skip_exogenous, broyden_first
         self.criterion, self.scaled_broyden = criterion, scaled_broyden
         self._trusted = False          # the Jacobian's last Newton step converged
@@ -127,15 +128,21 @@ class ImplicitInterface:
         # where each lagged input is set, and where its source value sits in the value table
         self._targets = sorted({c.target for c in lagged}, key=rank.get)
         self._src = np.array([exchange.index(c.source, c.output) for c in lagged], dtype=int)
+        first = int(self._src[0])
+        self._src_run = (slice(first, first + len(lagged)) if np.array_equal(
+            self._src, np.arange(first, first + len(lagged))) else self._src)
         # per target: the lagged inputs' positions in its input buffer, and in the iterate
         self._dst: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         for comp in self._targets:
             idx = [k for k, c in enumerate(lagged) if c.target == comp]
             pos = [exchange.input_position(comp, lagged[k].input) for k in idx]
-            self._dst[comp] = (np.array(pos, dtype=int), np.array(idx, dtype=int))
+            every = idx == list(range(len(lagged)))      # all of them, in order
+            self._dst[comp] = (np.array(pos, dtype=int),
+                               None if every else np.array(idx, dtype=int))
         self.n = len(lagged)
         units = [system.variable(c.target, c.input).unit for c in lagged]
         self._atol = np.array([rtol * TYPICAL.get(u, 1.0) for u in units])
+        self._atol2 = self._atol ** 2
         # the forward outputs (feeding components later in the order: the bogie's forces on
         # the track), their sensitivity to the lagged inputs (``effect`` criterion) and the
         # tolerance of the change the remaining residual would cause in them
@@ -161,6 +168,7 @@ class ImplicitInterface:
         #: lagged inputs whose source output no iterate has changed in a finite-difference
         #: build (curvature, cant: functions of time alone); their columns are skipped
         self.exogenous = np.zeros(self.n, dtype=bool)
+        self._exo = np.zeros(0, dtype=int)      # np.flatnonzero(self.exogenous)
         self.trials = 0
         self.jacobian_builds = 0
         self.jacobian_trials = 0
@@ -222,7 +230,7 @@ class ImplicitInterface:
             return
         keep = max(2, self.predictor_order + 1)
         self._history = (self._history + [(t + h, w.copy())])[-keep:]
-        self._scale = np.maximum(self._scale, np.abs(w))
+        np.maximum(self._scale, np.abs(w), out=self._scale)
 
     def _solve(self, states, t: float, h: float) -> tuple[bool, np.ndarray, np.ndarray]:
         """Newton on the lagged inputs at t + h; the components end at the last trial.  A
@@ -235,9 +243,9 @@ class ImplicitInterface:
         w = predicted = self._predict(t + h)
         r = self._trial(states, t, h, w, restore=False)
         at_w = True
-        watch = self.skip_exogenous and bool(self.exogenous.any())
+        watch = self.skip_exogenous and self._exo.size > 0
         if watch:                      # the exogenous sources' values of this step
-            fixed = self.exchange.values[self._src[self.exogenous]].copy()
+            fixed = self.exchange.values[self._src[self._exo]]
         effect = self.criterion == "effect"
         if self.jacobian is None or self._jacobian_step != h:
             w, r, at_w = self._rebuild(states, t, h, w, r, effect)
@@ -279,10 +287,10 @@ class ImplicitInterface:
             f_new = self._forward.copy()
             at_w = True
             if watch:
-                self._unmark_changed(fixed)
-                watch = bool(self.exogenous.any())
-                if watch:
-                    fixed = self.exchange.values[self._src[self.exogenous]].copy()
+                n_exo = self._exo.size
+                watch = self._unmark_changed(fixed)
+                if watch and self._exo.size != n_exo:
+                    fixed = self.exchange.values[self._src[self._exo]]
             tol_new = self._tol(w_new)
             if _within(r_new, tol_new):
                 self._broyden(dw, r_new - r, f_new - f)
@@ -328,14 +336,16 @@ class ImplicitInterface:
             if restore:
                 comp.set_state(states[n])
             u = ex.inputs(n)
-            if n in self._dst:
-                pos, idx = self._dst[n]
-                u[pos] = w[idx]
+            dst = self._dst.get(n)
+            if dst is not None:
+                pos, idx = dst
+                u[pos] = w if idx is None else w[idx]
             ex.send(n)
             comp.do_step(t, h)
             ex.read(n)
-        self._forward[:] = ex.values[self._fsrc]
-        return w - ex.values[self._src]
+        if self._effect:
+            self._forward[:] = ex.values[self._fsrc]
+        return w - ex.values[self._src_run]
 
     def _predict(self, t_end: float) -> np.ndarray:
         """Lagged inputs at ``t_end`` [s], extrapolated in time by the polynomial of degree
@@ -399,6 +409,7 @@ class ImplicitInterface:
             self.jacobian_trials += 1
             last = (wk, rk)
         self.exogenous = ~changed if skip is None else self.exogenous & ~changed
+        self._exo = np.flatnonzero(self.exogenous)
         self.jacobian = jac
         self._jacobian_step = h
         self.jacobian_builds += 1
@@ -409,8 +420,12 @@ class ImplicitInterface:
         """Mark endogenous again the exogenous lagged inputs whose sources' values differ
         from ``fixed`` (their values at the first trial of this step): an iterate changed
         them (a contact that was open in the first build, say)."""
-        exo = np.flatnonzero(self.exogenous)
-        self.exogenous[exo[self.exchange.values[self._src[exo]] != fixed]] = False
+        exo = self._exo
+        moved = self.exchange.values[self._src[exo]] != fixed
+        if moved.any():
+            self.exogenous[exo[moved]] = False
+            self._exo = exo = np.flatnonzero(self.exogenous)
+        return exo.size > 0
 
     def _broyden(self, dw: np.ndarray, dr: np.ndarray, df: np.ndarray) -> None:
         """Broyden's rank-one update J += (dr - J dw) v^T / (v^T dw), in place (the same
@@ -418,16 +433,17 @@ class ImplicitInterface:
         least change of J in the Frobenius norm), or with ``scaled_broyden`` v = dw / a**2
         with a the absolute tolerances (the least change of J measured in tolerances, so
         that the velocities' large numbers do not make the update one of them alone)."""
-        v = dw / self._atol ** 2 if self.scaled_broyden else dw
+        v = dw / self._atol2 if self.scaled_broyden else dw
         denom = float(v @ dw)
         if denom > 0:
             update = np.multiply.outer(dr - self.jacobian @ dw, v, out=self._update)
             update /= denom
             self.jacobian += update
-            self.effect_jacobian += np.multiply.outer(
-                (df - self.effect_jacobian @ dw) / denom, v)
+            if self._effect:
+                self.effect_jacobian += np.multiply.outer(
+                    (df - self.effect_jacobian @ dw) / denom, v)
 
 
 def _within(r: np.ndarray, tol: np.ndarray) -> bool:
     """Every residual within its tolerance (same unit)."""
-    return bool(np.all(np.abs(r) <= tol))
+    return bool((np.abs(r) <= tol).all())
