@@ -44,7 +44,13 @@ side mean much.
    the whole integration as one kernel call (``compiled loop``) beside the Python loop over
    the step rules (``RAILCOSIM_COMPILED_LOOP=0``) and, with ``--baseline PYTHON``, another
    checkout's interpreter (``before``), each in fresh interpreters, the modes alternating per
-   round, median of ``--repeat`` rounds of ``--dosteps`` doSteps.
+   round, median of ``--repeat`` rounds of ``--dosteps`` doSteps.  Measured with the
+   compiled loop and ``InputHistory``'s push kernel on eb38ea2 (a worktree) against eb38ea2,
+   ``--repeat 5``, load average 5-12, us CPU per doStep compiled loop / Python loop /
+   before: bogie rk4 138.1 / 148.6 / 162.5 (x0.85), bogie ros34pw2 153.3 / 151.6 / 171.4
+   (x0.89), track rk4 43.9 / 54.9 / 66.4 (x0.66), track ros34pw2 56.0 / 58.7 / 73.9 (x0.76).
+   The bogie's doStep is mostly its outputs and numba's dispatch of the loop (~10 us);
+   ros34pw2 at one internal step per doStep gains nothing from the loop (4 stages).
 
 The settings measured are the ones in ``CASES`` below; the scenarios' own defaults are not
 changed here.
