@@ -1,28 +1,54 @@
-"""Coupling accuracy study: co-simulation of the seed 001 2.1 mm defect case against the
-monolithic reference (regenerates ``docs/coupling.md`` and ``docs/coupling/*.png``).
+"""Coupling accuracy study: co-simulation of the seed 001 defect cases against the monolithic
+reference (regenerates ``docs/coupling.md`` and ``docs/coupling/*``).
 
     python validation/coupling_study.py [--stop 0.86] [--workers N] [--scheduler ADDRESS]
-    python validation/coupling_study.py --report-only     # table and plot from the JSON
+                                        [--repeats 3] [--cases 2.1mm,4.6mm]
+    python validation/coupling_study.py --timing-only  # the CPU times again, accuracy kept
+    python validation/coupling_study.py --report-only  # table and plot from the JSON
 
-The case is ``scenarios/y32_defect_2.1mm.toml`` (Y32 bogie + elastic track, 2.1 mm
-18 m alignment defect at 66.22 m/s) through its first two flange impacts (0.86 s).  The
-reference is the same models assembled into one ODE (``railcosim.analysis.monolithic``: DOP853,
-rtol 1e-8, atol 1e-10, sampled every 1e-5 s); its own accuracy is checked against
-rtol 1e-10.  Each scheme (Jacobi and Gauss-Seidel with input extrapolation of order 0, 1,
-2; the implicit interface solve) runs at a ladder of communication steps.  Per run:
+The cases are ``scenarios/y32_defect_2.1mm.toml`` (the default scenario: Y32 bogie + elastic
+track, 2.1 mm 18 m alignment defect at 66.22 m/s, on the tread) and
+``scenarios/y32_defect_4.6mm.toml`` (the same with the 4.6 mm defect: its first flange impacts
+at about 0.42 s, which inherits the default's coupling), both over 0-0.86 s.  The reference is
+the same models assembled into one ODE (``railcosim.analysis.monolithic``: DOP853, rtol 1e-8,
+atol 1e-10, given explicitly; sampled every 1e-5 s); its own accuracy is checked against
+rtol 1e-10.  Each scheme (Jacobi and Gauss-Seidel with input extrapolation of order 0, 1, 2;
+the implicit interface solve) runs at a ladder of communication steps H, with each of the
+FMUs' internal integrators (``solver.method``):
+
+* ``rk4`` at min(H, 0.25 ms);
+* ``ros34pw2`` (Rang & Angermann 2005, linearly implicit, L-stable) with one internal step
+  per communication step (``solver.jacobian`` = damping refreshed every 10 ms), for the
+  implicit scheme and the Jacobi and Gauss-Seidel orders 1 and 2 at the steps where they
+  can be stable (order 0 needs H of 1e-5 s, where one RK4 step per H is as cheap).
+
+The 4.6 mm case runs the explicit schemes with rk4 from 4e-5 s up only: the smaller steps
+cost most and cannot give the least-cost run within the tolerance.
+
+Per run:
 
 * ``error_lateral``: largest |y1 - y1_ref| of the leading wheelset's lateral displacement
   over the run, relative to the largest |y1_ref| [1];
 * ``error_peak_guiding``: peak guiding force of the leading wheelset (the larger of its two
-  wheels) relative to the reference's, minus 1 [1];
+  wheels) over the co-simulation's recorded instants relative to the reference's peak over
+  the same instants (the reference interpolated there), minus 1 [1]: the coupling's error
+  alone.  ``error_peak_guiding_raw`` compares with the reference's own peak (sampled every
+  1e-5 s) instead; on the 2.1 mm case that peak is a flange touch at 0.4035 s whose guiding
+  force jumps from 3.0 to 10.9 kN and decays to 9.2 kN within 0.1 ms, which no record at
+  0.1 ms or coarser resolves, so every co-simulation misses it by about 4.4 % whatever its
+  scheme and step;
 * the observed order log2(e(H) / e(H/2)) of ``error_lateral`` between consecutive steps;
 * stable: the run completes, with no stop condition firing and ``error_lateral`` < 0.5.
 
-The accuracy runs go to Dask worker processes (``railcosim.master.parallel``), two at a time on the
-development machine, so their wall times are only indicative.  The wall time that picks
-the default is measured afterwards: for each scheme, the largest step within the 1 %
-tolerance is run again ``--repeats`` times, one run at a time in this process, the
-schemes interleaved; the report quotes the medians.
+The accuracy runs go to Dask worker processes (``railcosim.master.parallel``), two at a time
+on the development machine, so their CPU and wall times are only indicative.  The cost that
+picks the default is measured afterwards: for each scheme and integrator, the largest step
+whose peak guiding force is within the 1 % tolerance on every case is run again on the
+default case ``--repeats`` times, one run at a time in this process (the FMUs run in it),
+the candidates interleaved, after one uncounted warm-up run; the CPU time
+(``time.process_time``) of each whole ``simulate`` call is taken, and the report quotes the
+medians and the CPU real-time factor (simulated seconds per CPU second).  The default is the
+candidate of least median CPU time.
 """
 
 from __future__ import annotations
@@ -30,6 +56,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import subprocess
 import time
 from pathlib import Path
 
@@ -41,7 +68,10 @@ from railcosim.master.parallel import call, run_parallel
 
 ROOT = Path(__file__).resolve().parents[1]
 
-SCENARIO = ROOT / "scenarios" / "y32_defect_2.1mm.toml"
+#: case label -> scenario; the first is the default scenario, whose default is chosen
+CASES = {"2.1mm": ROOT / "scenarios" / "y32_defect_2.1mm.toml",
+         "4.6mm": ROOT / "scenarios" / "y32_defect_4.6mm.toml"}
+DEFAULT_CASE = "2.1mm"
 RUNS = ROOT / "results" / "coupling_study"
 DOC = ROOT / "docs" / "coupling.md"
 PLOTS = ROOT / "docs" / "coupling"
@@ -51,6 +81,8 @@ LATERAL = "bogie.axle1.wheelset.lateral"
 GUIDING = ("bogie.axle1.left.guiding_force", "bogie.axle1.right.guiding_force")
 SIGNALS = [LATERAL, *GUIDING]
 REFERENCE_SAMPLE = 1e-5  #: [s] sampling of the reference run
+REFERENCE_RTOL = 1e-8    #: [1] the reference's DOP853 rtol (atol 1e-2 of it)
+REFERENCE_CHECK_RTOL = 1e-10  #: [1] the reference's own check
 RECORD = 1e-4  #: [s] the co-simulations record at least this often
 
 #: scheme label -> (algorithm, coupling order)
@@ -61,45 +93,86 @@ SCHEMES = {
     "Gauss-Seidel, order 2": ("gauss-seidel", 2),
     "implicit": ("implicit", 1),
 }
-EXPLICIT_STEPS = (1e-5, 2e-5, 4e-5, 8e-5, 1.6e-4)  #: [s]
-IMPLICIT_STEPS = (1.25e-4, 2.5e-4, 5e-4, 1e-3, 2e-3)  #: [s]
-SOLVER_STEP_MAX = 2.5e-4  #: [s] RK4 step inside the FMUs (the default scenario's)
+EXPLICIT_STEPS = (1e-5, 2e-5, 4e-5, 8e-5, 1.6e-4)  #: [s] rk4
+#: [s] the other cases run the explicit schemes with rk4 from this step up only (the
+#: smaller steps cost most and cannot be the least-cost run within the tolerance)
+EXPLICIT_CHECK_STEP_MIN = 4e-5
+EXPLICIT_ROS_STEPS = (1.6e-4, 2.5e-4, 5e-4)  #: [s] ros34pw2, orders 1 and 2
+IMPLICIT_STEPS = (1.25e-4, 2.5e-4, 5e-4, 1e-3, 2e-3)  #: [s] rk4
+IMPLICIT_ROS_STEPS = (2.5e-4, 5e-4, 1e-3, 2e-3)  #: [s] ros34pw2
+SOLVER_STEP_MAX = 2.5e-4  #: [s] RK4 step inside the FMUs (at most)
+#: ros34pw2's settings beside its step (benchmarks/integrators.py)
+ROS_PARAMETERS = {"solver.jacobian": "damping", "solver.jacobian_interval": 0.01}
+INTEGRATORS = ("rk4", "ros34pw2")
 TOLERANCE = 0.01  #: peak guiding force within 1 % of the reference (issue 4, section 2)
 
 
-def peak_guiding(res) -> float:
-    return float(np.max(np.maximum(res[GUIDING[0]], res[GUIDING[1]])))
+def ladder(case: str, algorithm: str, order: int, integrator: str) -> tuple:
+    """The communication steps [s] run for one case, scheme and integrator (module
+    docstring)."""
+    if integrator == "rk4":
+        if algorithm == "implicit":
+            return IMPLICIT_STEPS
+        return EXPLICIT_STEPS if case == DEFAULT_CASE else tuple(
+            h for h in EXPLICIT_STEPS if h >= EXPLICIT_CHECK_STEP_MIN)
+    if algorithm == "implicit":
+        return IMPLICIT_ROS_STEPS
+    return EXPLICIT_ROS_STEPS if order >= 1 else ()
 
 
-def reference_run(stop: float, rtol: float, out: Path) -> dict:
+def solver_parameters(integrator: str, step: float) -> dict:
+    """The FMUs' internal integrator at communication step ``step`` [s]."""
+    if integrator == "rk4":
+        return {"solver.method": "rk4", "solver.step": min(step, SOLVER_STEP_MAX)}
+    return {"solver.method": integrator, "solver.step": step, **ROS_PARAMETERS}
+
+
+def guiding(res) -> np.ndarray:
+    """The leading wheelset's guiding force [N], the larger of its two wheels', per row."""
+    return np.maximum(res[GUIDING[0]], res[GUIDING[1]])
+
+
+def series(res) -> dict:
+    """What ``compare`` needs of a run's results: times [s], lateral [m], guiding [N]."""
+    return {"time": res.time.tolist(), "lateral": res[LATERAL].tolist(),
+            "guiding": guiding(res).tolist()}
+
+
+def reference_run(case: str, stop: float, rtol: float, out: Path) -> dict:
     """The monolithic reference (runs in a worker)."""
-    sc = load_scenario(SCENARIO)
+    sc = load_scenario(CASES[case])
     sc.simulation.stop_time, sc.simulation.step = stop, REFERENCE_SAMPLE
     sc.output.signals, sc.output.decimation = SIGNALS, 1
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     run = simulate_monolithic(sc, out, rtol=rtol, atol=rtol * 1e-2)
     res = run.results
     return {"completed": run.completed, "error": run.error, "wall_s": time.perf_counter() - t0,
-            "rtol": rtol, "time": res.time.tolist(), "lateral": res[LATERAL].tolist(),
-            "peak_guiding_N": peak_guiding(res), "stop_reason": run.stop_reason}
+            "cpu_s": time.process_time() - c0,
+            "rtol": rtol, **series(res), "peak_guiding_N": float(np.max(guiding(res))),
+            "stop_reason": run.stop_reason}
 
 
-def cosim_run(algorithm: str, order: int, step: float, stop: float, out: Path) -> dict:
-    """One co-simulation (runs in a worker)."""
-    sc = load_scenario(SCENARIO)
+def cosim_run(case: str, algorithm: str, order: int, integrator: str, step: float,
+              stop: float, out: Path) -> dict:
+    """One co-simulation (runs in a worker, or in this process for the timing)."""
+    sc = load_scenario(CASES[case])
     sim = sc.simulation
     sim.algorithm, sim.coupling_order, sim.step, sim.stop_time = algorithm, order, step, stop
-    sim.solver_step = min(step, SOLVER_STEP_MAX)
+    sim.solver_step = None
+    for comp in sc.components:          # a component without states ignores its integrator
+        comp.parameters.update(solver_parameters(integrator, step))
     sc.output.signals = SIGNALS
     sc.output.decimation = max(1, int(round(RECORD / step)))
+    c0 = time.process_time()
     run = simulate(sc, out)
+    cpu = time.process_time() - c0
     res = run.results
     ok = run.completed and not run.stop_reason and len(res.time) > 1
-    return {"algorithm": algorithm, "order": order, "step_s": step,
-            "completed": run.completed, "error": run.error, "stop_reason": run.stop_reason,
-            "wall_s": run.wall_time, "real_time_factor": run.real_time_factor,
-            "time": res.time.tolist() if ok else [], "lateral": res[LATERAL].tolist() if ok else [],
-            "peak_guiding_N": peak_guiding(res) if ok else math.nan,
+    return {"case": case, "algorithm": algorithm, "order": order, "integrator": integrator,
+            "step_s": step, "completed": run.completed, "error": run.error,
+            "stop_reason": run.stop_reason, "wall_s": run.wall_time, "cpu_s": cpu,
+            **(series(res) if ok else {"time": [], "lateral": [], "guiding": []}),
+            "peak_guiding_N": float(np.max(guiding(res))) if ok else math.nan,
             "doSteps_per_fmu_step": (run.algorithm_stats.get("trials", 0)
                                      / max(run.algorithm_stats.get("steps", 1), 1)
                                      if algorithm == "implicit" else 1.0)}
@@ -108,88 +181,165 @@ def cosim_run(algorithm: str, order: int, step: float, stop: float, out: Path) -
 def compare(run: dict, ref: dict) -> dict:
     """Errors of one co-simulation against the reference (module docstring)."""
     if not run["time"]:
-        return {"error_lateral": math.nan, "error_peak_guiding": math.nan, "stable": False}
+        return {"error_lateral": math.nan, "error_peak_guiding": math.nan,
+                "error_peak_guiding_raw": math.nan, "stable": False}
     t, y = np.array(run["time"]), np.array(run["lateral"])
     y_ref = np.interp(t, ref["time"], ref["lateral"])
     e_y = float(np.max(np.abs(y - y_ref)) / np.max(np.abs(ref["lateral"])))
-    e_p = run["peak_guiding_N"] / ref["peak_guiding_N"] - 1.0
-    return {"error_lateral": e_y, "error_peak_guiding": e_p, "stable": bool(e_y < 0.5)}
+    peak = float(np.max(run["guiding"]))
+    peak_ref_at_t = float(np.max(np.interp(t, ref["time"], ref["guiding"])))
+    return {"error_lateral": e_y, "error_peak_guiding": peak / peak_ref_at_t - 1.0,
+            "error_peak_guiding_raw": peak / ref["peak_guiding_N"] - 1.0,
+            "stable": bool(e_y < 0.5)}
 
 
-def jobs(stop: float) -> dict:
-    out = {("reference", 1e-8): (reference_run, {"stop": stop, "rtol": 1e-8,
-                                                 "out": RUNS / "reference_1e-8"}),
-           ("reference", 1e-10): (reference_run, {"stop": stop, "rtol": 1e-10,
-                                                  "out": RUNS / "reference_1e-10"})}
-    for label, (algorithm, order) in SCHEMES.items():
-        steps = IMPLICIT_STEPS if algorithm == "implicit" else EXPLICIT_STEPS
-        for h in steps:
-            out[(label, h)] = (cosim_run, {"algorithm": algorithm, "order": order, "step": h,
-                                           "stop": stop,
-                                           "out": RUNS / f"{algorithm}_{order}_{h:g}"})
+def rescore(data: dict) -> None:
+    """The errors of every row again from the saved runs' ``results.csv`` (``RUNS``), with
+    ``compare`` as it is now; the runs' other figures kept."""
+    from railcosim.master.recorder import Results
+
+    def load(name):
+        return series(Results.from_csv(RUNS / name / "results.csv"))
+
+    refs = {case: load(f"{case}_reference_{REFERENCE_RTOL:g}") for case in data["cases"]}
+    for r in data["rows"]:
+        run = {"time": []}
+        if r["completed"] and not r["stop_reason"]:
+            run = load(f"{r['case']}_{r['algorithm']}_{r['order']}_{r['integrator']}_"
+                       f"{r['step_s']:g}")
+        r.update(compare({**r, **run}, {**data["references"][r["case"]], **refs[r["case"]]}))
+
+
+def jobs(stop: float, cases: list[str]) -> dict:
+    out = {}
+    for case in cases:
+        for rtol in (REFERENCE_RTOL, REFERENCE_CHECK_RTOL):
+            out[(case, "reference", rtol, 0.0)] = (reference_run, {
+                "case": case, "stop": stop, "rtol": rtol,
+                "out": RUNS / f"{case}_reference_{rtol:g}"})
+        for label, (algorithm, order) in SCHEMES.items():
+            for integrator in INTEGRATORS:
+                for h in ladder(case, algorithm, order, integrator):
+                    out[(case, label, integrator, h)] = (cosim_run, {
+                        "case": case, "algorithm": algorithm, "order": order,
+                        "integrator": integrator, "step": h, "stop": stop,
+                        "out": RUNS / f"{case}_{algorithm}_{order}_{integrator}_{h:g}"})
     return out
 
 
-def measure(stop: float, workers: int | None, scheduler: str | None,
+def commit() -> str:
+    """The checkout's commit (with "+changes" when its tracked files differ from it)."""
+    def git(*args):
+        return subprocess.run(["git", *args], cwd=ROOT, capture_output=True,
+                              text=True).stdout.strip()
+    head = git("rev-parse", "--short", "HEAD") or "unknown"
+    return head + ("+changes" if git("status", "--porcelain", "--untracked-files=no") else "")
+
+
+def measure(stop: float, cases: list[str], workers: int | None, scheduler: str | None,
             repeats: int) -> dict:
-    todo = jobs(stop)
-    # the longest runs first, so the workers stay busy to the end
-    order = sorted(todo, key=lambda k: (k[0] != "reference", k[1]))
+    todo = jobs(stop, cases)
+    # the longest runs first (references, then the smallest steps), so the workers stay busy
+    order = sorted(todo, key=lambda k: (k[1] != "reference", k[3], k[0]))
     results = run_parallel(call, {k: {"function": todo[k][0], **todo[k][1]} for k in order},
                            scheduler=scheduler, workers=workers, description="coupling study")
     for key, value in results.items():
         if isinstance(value, Exception):
             raise SystemExit(f"coupling study: run {key} failed: {value}")
-    ref, ref_fine = results[("reference", 1e-8)], results[("reference", 1e-10)]
-    rows = []
-    for label in SCHEMES:
-        runs = [(k[1], results[k]) for k in order if k[0] == label]
-        for _h, run in sorted(runs, key=lambda r: r[0]):
-            rows.append({"scheme": label, **{k: v for k, v in run.items()
-                                             if k not in ("time", "lateral")},
-                         **compare(run, ref)})
-    ref_check = compare({**ref, "peak_guiding_N": ref["peak_guiding_N"]}, ref_fine)
-    timing(rows, stop, repeats)
-    return {"stop_s": stop, "repeats": repeats,
-            "reference": {k: v for k, v in ref.items() if k not in ("time", "lateral")},
-            "reference_vs_rtol_1e-10": ref_check, "rows": rows}
+    data = {"stop_s": stop, "cases": cases, "accuracy_commit": commit(), "references": {},
+            "rows": []}
+    for case in cases:
+        ref = results[(case, "reference", REFERENCE_RTOL, 0.0)]
+        ref_fine = results[(case, "reference", REFERENCE_CHECK_RTOL, 0.0)]
+        data["references"][case] = {
+            **{k: v for k, v in ref.items() if k not in ("time", "lateral", "guiding")},
+            "against_rtol_1e-10": compare(ref, ref_fine)}
+        for label in SCHEMES:
+            for integrator in INTEGRATORS:
+                keys = sorted((k for k in todo if k[:3] == (case, label, integrator)),
+                              key=lambda k: k[3])
+                for k in keys:
+                    run = results[k]
+                    data["rows"].append({"scheme": label, **{
+                        n: v for n, v in run.items() if n not in ("time", "lateral", "guiding")},
+                        **compare(run, ref)})
+    PLOTS.mkdir(parents=True, exist_ok=True)
+    DATA.write_text(json.dumps(data, indent=1) + "\n")  # kept for --timing-only
+    timing(data, repeats)
+    return data
 
 
-def timing(rows: list[dict], stop: float, repeats: int) -> None:
-    """Median wall time of each scheme's largest step within TOLERANCE, runs one at a time
-    (module docstring); stored in the row as ``timed_wall_s``."""
-    candidates = []
+def candidates(data: dict) -> list[dict]:
+    """Each scheme and integrator's largest step within TOLERANCE and stable on every case
+    (its row of the default case)."""
+    rows = data["rows"]
+    out = []
     for label in SCHEMES:
-        good = [r for r in rows if r["scheme"] == label and r["stable"]
-                and abs(r["error_peak_guiding"]) <= TOLERANCE]
-        if good:
-            candidates.append(max(good, key=lambda r: r["step_s"]))
-    walls = {id(r): [] for r in candidates}
+        for integrator in INTEGRATORS:
+            good = []
+            for r in rows:
+                if (r["case"], r["scheme"], r["integrator"]) != (DEFAULT_CASE, label,
+                                                                 integrator):
+                    continue
+                same = [s for s in rows if (s["scheme"], s["integrator"], s["step_s"])
+                        == (label, integrator, r["step_s"])]
+                if len(same) == len(data["cases"]) and all(
+                        s["stable"] and abs(s["error_peak_guiding"]) <= TOLERANCE for s in same):
+                    good.append(r)
+            if good:
+                out.append(max(good, key=lambda r: r["step_s"]))
+    return out
+
+
+def timing(data: dict, repeats: int) -> None:
+    """Median CPU time of every candidate on the default case, runs one at a time in this
+    process, interleaved, after one uncounted warm-up (module docstring); stored in the row
+    as ``timed_cpu_s`` (and every run's in ``timed_cpus_s``)."""
+    stop = data["stop_s"]
+    chosen = candidates(data)
+    for r in data["rows"]:
+        for k in ("timed_cpu_s", "timed_cpus_s", "timed_wall_s", "timed_walls_s"):
+            r.pop(k, None)
+    if chosen:       # the kernels loaded and the FMUs built before any counted run
+        r = chosen[0]
+        cosim_run(DEFAULT_CASE, r["algorithm"], r["order"], r["integrator"], r["step_s"],
+                  min(stop, 0.01), RUNS / "timing_warmup")
+    cpus = {id(r): [] for r in chosen}
+    walls = {id(r): [] for r in chosen}
     for k in range(repeats):
-        for r in candidates:
-            run = cosim_run(r["algorithm"], r["order"], r["step_s"], stop,
-                            RUNS / f"timing_{r['algorithm']}_{r['order']}_{r['step_s']:g}")
+        for r in chosen:
+            run = cosim_run(DEFAULT_CASE, r["algorithm"], r["order"], r["integrator"],
+                            r["step_s"], stop,
+                            RUNS / f"timing_{r['algorithm']}_{r['order']}_{r['integrator']}_"
+                                   f"{r['step_s']:g}")
+            cpus[id(r)].append(run["cpu_s"])
             walls[id(r)].append(run["wall_s"])
-            print(f"timing {k + 1}/{repeats}: {r['scheme']} at {r['step_s']:g} s: "
-                  f"{run['wall_s']:.2f} s", flush=True)
-    for r in candidates:
+            print(f"timing {k + 1}/{repeats}: {r['scheme']}, {r['integrator']} at "
+                  f"{r['step_s']:g} s: {run['cpu_s']:.2f} s CPU", flush=True)
+    for r in chosen:
+        r["timed_cpu_s"] = float(np.median(cpus[id(r)]))
+        r["timed_cpus_s"] = cpus[id(r)]
         r["timed_wall_s"] = float(np.median(walls[id(r)]))
-        r["timed_walls_s"] = walls[id(r)]
+    data["repeats"] = repeats
+    data["timing_commit"] = commit()
+    data["timing_date"] = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
 
 
 def orders(rows: list[dict]) -> None:
     """Observed order of the lateral error between consecutive steps of each scheme."""
     for a, b in zip(rows, rows[1:]):
-        if a["scheme"] == b["scheme"] and a["stable"] and b["stable"]:
+        if (a["case"], a["scheme"], a["integrator"]) == (b["case"], b["scheme"],
+                                                         b["integrator"]) \
+                and a["stable"] and b["stable"]:
             b["observed_order"] = math.log(b["error_lateral"] / a["error_lateral"]) / math.log(
                 b["step_s"] / a["step_s"])
 
 
 def default_choice(rows: list[dict]) -> dict:
-    """The run of least timed (median) wall time whose peak guiding force is within
-    TOLERANCE."""
-    good = [r for r in rows if "timed_wall_s" in r]
-    return min(good, key=lambda r: r["timed_wall_s"]) if good else {}
+    """The run of least timed (median) CPU time whose peak guiding force is within
+    TOLERANCE on every case."""
+    good = [r for r in rows if "timed_cpu_s" in r]
+    return min(good, key=lambda r: r["timed_cpu_s"]) if good else {}
 
 
 def plot(data: dict) -> list[str]:
@@ -198,27 +348,35 @@ def plot(data: dict) -> list[str]:
     import matplotlib.pyplot as plt
 
     PLOTS.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    for label in SCHEMES:
-        rs = [r for r in data["rows"] if r["scheme"] == label and r["stable"]]
-        if not rs:
-            continue
-        h = [r["step_s"] for r in rs]
-        axes[0].loglog(h, [r["error_lateral"] for r in rs], "o-", label=label)
-        axes[1].loglog(h, [max(abs(r["error_peak_guiding"]), 1e-6) for r in rs], "o-",
-                       label=label)
-    axes[0].set_ylabel("error in leading wheelset lateral displacement [1]")
-    axes[1].set_ylabel("|error in peak guiding force| [1]")
-    axes[1].axhline(TOLERANCE, color="k", lw=0.8, ls="--")
-    for ax in axes:
-        ax.set_xlabel("communication step H [s]")
-        ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=7)
+    cases = data["cases"]
+    fig, axes = plt.subplots(len(cases), 2, figsize=(11, 4.2 * len(cases)), squeeze=False)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for row, case in zip(axes, cases):
+        for i, label in enumerate(SCHEMES):
+            for integrator, style in zip(INTEGRATORS, ("o-", "s--")):
+                rs = [r for r in data["rows"] if (r["case"], r["scheme"], r["integrator"])
+                      == (case, label, integrator) and r["stable"]]
+                if not rs:
+                    continue
+                h = [r["step_s"] for r in rs]
+                name = f"{label}, {integrator}"
+                colour = colours[i % len(colours)]
+                row[0].loglog(h, [r["error_lateral"] for r in rs], style, color=colour,
+                              label=name)
+                row[1].loglog(h, [max(abs(r["error_peak_guiding"]), 1e-6) for r in rs],
+                              style, color=colour, label=name)
+        row[0].set_ylabel(f"{case}: error in leading wheelset lateral [1]")
+        row[1].set_ylabel(f"{case}: |error in peak guiding force| [1]")
+        row[1].axhline(TOLERANCE, color="k", lw=0.8, ls="--")
+        for ax in row:
+            ax.set_xlabel("communication step H [s]")
+            ax.grid(True, which="both", alpha=0.3)
+    axes[0][0].legend(fontsize=6, ncol=2)
     fig.suptitle("Co-simulation against the monolithic reference, Y32 + elastic track, "
-                 f"2.1 mm defect, 0-{data['stop_s']:g} s")
+                 f"0-{data['stop_s']:g} s")
     fig.tight_layout()
     name = "coupling_errors.png"
-    fig.savefig(PLOTS / name, dpi=110)
+    fig.savefig(PLOTS / name, dpi=100)
     plt.close(fig)
     return [name]
 
@@ -229,105 +387,215 @@ def fmt(v, spec=".3g", pct=False):
     return f"{100 * v:+.3f} %" if pct else format(v, spec)
 
 
+#: issue 13's interface criterion, measured by benchmarks/trials.py (not by this study)
+CRITERION = (
+    "**Interface criterion (issue 13, item 3).** The implicit solve accepts a step by the "
+    "effect of its remaining residual (`ImplicitInterface(criterion=\"effect\")`, the default; "
+    "`railcosim.master.implicit` explains it): after a trial, the Newton correction dw through "
+    "the interface Jacobian, and the change G dw it would cause in the bogie's wheel forces "
+    "(G from the same finite-difference builds and rank-one updates), are compared with "
+    "tolerances of relative size `effect_rtol` = 1e-4 (6.5 N on a 55 kN wheel load, 1e-5 m/s "
+    "of rail velocity); within them the step is accepted linearly implicitly (the trial's "
+    "states, the interface values corrected by dw and G dw) without stepping again, after "
+    "Sadjina et al. 2017. On 0.6 s (`benchmarks/trials.py`) it takes 1.95 trials per step "
+    "instead of 2.35 on the 2.1 mm defect and 2.53 instead of 3.31 on the 4.6 mm one, 3.17 "
+    "instead of 4.48 over 3 s of the 4.6 mm flange limit cycle, with the peak guiding force "
+    "and the RMS differences of the guiding-force and lateral-displacement histories to the "
+    "monolithic reference unchanged within 0.1 %. The residual criterion of before is "
+    "`criterion=\"residual\"`. One trial per step is out of reach this way: after the "
+    "quadratic predictor the wheel forces miss by a median 1.4-4 N on the tread and 180 N in "
+    "flange contact, and every step accepted with a residual left leaves its states "
+    "inconsistent by it, which excites the rail's vibration on the Hertz springs so that the "
+    "next prediction misses by about twice the tolerance, whatever the tolerance (1e-2: still "
+    "1.9-2.0 trials per step on the tread, 2.7 in flange contact, peak guiding force +0.44 %).")
+
+
+def outcome(r: dict) -> str:
+    if r["stable"]:
+        return "stable"
+    return (r.get("error") or r.get("stop_reason") or "diverges (lateral error > 50 %)")[:80]
+
+
 def write_report(data: dict, plots: list[str]) -> None:
     rows = data["rows"]
     orders(rows)
     best = default_choice(rows)
-    ref = data["reference"]
-    rc = data["reference_vs_rtol_1e-10"]
+    stop = data["stop_s"]
     lines = [
         "# Coupling accuracy study",
         "",
-        "Regenerated by `python validation/coupling_study.py` (all runs in one session, on "
-        "Dask worker processes of the development machine, 2 cores). Case: "
-        "`scenarios/y32_defect_2.1mm.toml` (Y32 bogie + elastic track over the 2.1 mm, 18 m "
-        f"alignment defect at 66.22 m/s) from 0 to {data['stop_s']:g} s, through the first "
-        "two flange impacts.",
+        "Regenerated by `python validation/coupling_study.py --workers 2` (the accuracy runs "
+        "on Dask worker processes of the development machine, 2 shared cores; accuracy at "
+        f"commit {data['accuracy_commit']}, CPU times at commit {data['timing_commit']}, "
+        f"{data['timing_date']}). Cases, each from 0 to {stop:g} s: "
+        "`scenarios/y32_defect_2.1mm.toml`, the default scenario (Y32 bogie + elastic track "
+        "over the 2.1 mm, 18 m alignment defect at 66.22 m/s; with Mazilu 2009's eq 18 "
+        "contact it stays on the tread), and `scenarios/y32_defect_4.6mm.toml`, the same over "
+        "the 4.6 mm defect, which reaches the flange at about 0.42 s and inherits the "
+        "default's coupling.",
         "",
-        "Reference: the same models assembled into one ODE (`railcosim run --monolithic`, "
-        f"`railcosim.analysis.monolithic`), DOP853 at rtol 1e-8, atol 1e-10, "
-        f"{ref['wall_s']:.1f} s wall; "
-        f"peak guiding force {ref['peak_guiding_N'] / 1e3:.3f} kN. Against the same at rtol "
-        f"1e-10: lateral {rc['error_lateral']:.2g}, peak guiding force "
-        f"{100 * rc['error_peak_guiding']:+.2g} %, so the reference is exact for this table.",
-        "",
+    ]
+    for case in data["cases"]:
+        ref = data["references"][case]
+        rc = ref["against_rtol_1e-10"]
+        lines.append(
+            f"Reference, {case}: the same models assembled into one ODE (`railcosim run "
+            f"--monolithic`, `railcosim.analysis.monolithic`), DOP853 at rtol "
+            f"{REFERENCE_RTOL:g}, atol {REFERENCE_RTOL * 1e-2:g}, {ref['cpu_s']:.1f} s CPU; "
+            f"peak guiding force {ref['peak_guiding_N'] / 1e3:.3f} kN. Against the same at "
+            f"rtol {REFERENCE_CHECK_RTOL:g}: lateral {rc['error_lateral']:.2g}, peak guiding "
+            f"force {100 * rc['error_peak_guiding']:+.2g} %, so the reference is exact for "
+            "this table.")
+        lines.append("")
+    lines += [
         "Errors: *lateral* is the largest difference of the leading wheelset's lateral "
         "displacement over the run relative to its largest value; *peak Y* is the peak "
-        "guiding force of the leading wheelset relative to the reference's. *Order* is the "
-        "observed order of the lateral error against the step before. Inside the FMUs RK4 "
-        f"at min(H, {SOLVER_STEP_MAX:g} s). A run counts as stable when it completes with "
-        "no stop condition and a lateral error under 50 %.",
+        "guiding force of the leading wheelset over the co-simulation's recorded instants "
+        "relative to the reference's peak over the same instants (the reference, sampled every "
+        "1e-5 s, interpolated there): the coupling's error without that of the recording "
+        "interval; it is the one the 1 % tolerance applies to. *Peak Y raw* compares with the "
+        "reference's own peak instead: on the 2.1 mm case that is a flange touch at 0.4035 s "
+        "whose guiding force jumps from 3.0 to 10.9 kN and decays to 9.2 kN within 0.1 ms, "
+        "which no record at 0.1 ms or coarser resolves (every co-simulation misses it by "
+        "about 4.4 %, whatever its scheme and step; their peak is the later, smooth one near "
+        "0.53 s, 10.40 kN). *Order* is the "
+        "observed order of the lateral error against the step before. *Integrator* is the "
+        f"FMUs' internal one: `rk4` at min(H, {SOLVER_STEP_MAX:g} s), `ros34pw2` "
+        "(Rosenbrock-W, Rang & Angermann 2005) with one internal step per communication step "
+        "and the damping Jacobian refreshed every 10 ms. A run counts as stable when it "
+        "completes with no stop condition and a lateral error under 50 %. *CPU* is that of "
+        "the run on a worker (two at a time: indicative); *timed CPU* the median of "
+        f"{data['repeats']} runs alone in one process (the FMUs in it), the candidates "
+        "interleaved, which picks the default.",
         "",
-        "| scheme | H [s] | lateral error | order | peak Y error | wall [s] (2 at a time) | "
-        "timed wall [s] (median, alone) | doStep per FMU per step | outcome |",
-        "|---|---|---|---|---|---|---|---|---|",
     ]
-    for r in rows:
-        outcome = "stable" if r["stable"] else (
-            (r.get("error") or r.get("stop_reason") or "diverges (lateral error > 50 %)")[:80])
-        lines.append(
-            f"| {r['scheme']} | {r['step_s']:g} | {fmt(r['error_lateral'])} | "
-            f"{fmt(r.get('observed_order'), '.2f')} | {fmt(r['error_peak_guiding'], pct=True)} | "
-            f"{r['wall_s']:.1f} | {fmt(r.get('timed_wall_s'), '.2f')} | "
-            f"{r['doSteps_per_fmu_step']:.2f} | {outcome} |")
-    lines += ["", "Largest stable step of each scheme (of the steps run):", ""]
+    for case in data["cases"]:
+        lines += [
+            f"### {case}",
+            "",
+            "| scheme | integrator | H [s] | lateral error | order | peak Y error | "
+            "peak Y raw | CPU [s] | timed CPU [s] (median, alone) | doStep per FMU per step "
+            "| outcome |",
+            "|---|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for r in rows:
+            if r["case"] != case:
+                continue
+            lines.append(
+                f"| {r['scheme']} | {r['integrator']} | {r['step_s']:g} | "
+                f"{fmt(r['error_lateral'])} | {fmt(r.get('observed_order'), '.2f')} | "
+                f"{fmt(r['error_peak_guiding'], pct=True)} | "
+                f"{fmt(r.get('error_peak_guiding_raw'), pct=True)} | {r['cpu_s']:.1f} | "
+                f"{fmt(r.get('timed_cpu_s'), '.2f')} | {r['doSteps_per_fmu_step']:.2f} | "
+                f"{outcome(r)} |")
+        lines.append("")
+    lines += ["Largest step of each scheme and integrator that is stable with the peak "
+              f"guiding force within {100 * TOLERANCE:g} % (of the steps run):", "",
+              "| scheme | integrator | " + " | ".join(data["cases"]) + " |",
+              "|---|---|" + "---|" * len(data["cases"])]
     for label in SCHEMES:
-        st = [r["step_s"] for r in rows if r["scheme"] == label and r["stable"]]
-        lines.append(f"* {label}: {max(st):g} s" if st else f"* {label}: none of the steps")
+        for integrator in INTEGRATORS:
+            cells = []
+            for case in data["cases"]:
+                rs = [r for r in rows if (r["case"], r["scheme"], r["integrator"])
+                      == (case, label, integrator)]
+                ok = [r["step_s"] for r in rs if r["stable"]
+                      and abs(r["error_peak_guiding"]) <= TOLERANCE]
+                cells.append(f"{max(ok):g} s" if ok else ("none" if rs else "not run"))
+            if any(c != "not run" for c in cells):
+                lines.append(f"| {label} | {integrator} | " + " | ".join(cells) + " |")
     lines += [""]
     if best:
+        timed = sorted((r for r in rows if "timed_cpu_s" in r), key=lambda r: r["timed_cpu_s"])
         lines += [
-            f"**Default.** The run of least wall time with the peak guiding force within "
-            f"{100 * TOLERANCE:g} % of the monolithic one is **{best['scheme']} at "
-            f"H = {best['step_s']:g} s** (peak Y {100 * best['error_peak_guiding']:+.2f} %, "
-            f"lateral error {best['error_lateral']:.3g}, median {best['timed_wall_s']:.2f} s "
-            f"wall over {data['repeats']} runs alone: "
-            + ", ".join(f"{r['scheme']} at {r['step_s']:g} s {r['timed_wall_s']:.2f} s"
-                        for r in rows if "timed_wall_s" in r) + "). "
+            f"**Default.** The run of least CPU time with the peak guiding force within "
+            f"{100 * TOLERANCE:g} % of the monolithic one on every case is **{best['scheme']} "
+            f"with {best['integrator']} at H = {best['step_s']:g} s** (peak Y "
+            + ", ".join(f"{s['case']} {100 * s['error_peak_guiding']:+.3f} %" for s in rows
+                        if (s["scheme"], s["integrator"], s["step_s"])
+                        == (best["scheme"], best["integrator"], best["step_s"]))
+            + f"; median {best['timed_cpu_s']:.2f} s CPU over {data['repeats']} runs of "
+            f"{stop:g} s of the default case alone, a CPU real-time factor of "
+            f"{stop / best['timed_cpu_s']:.2f} including the set-up). Each scheme and "
+            "integrator's largest step within the tolerance on every case, timed: "
+            + ", ".join(f"{r['scheme']}, {r['integrator']} at {r['step_s']:g} s "
+                        f"{r['timed_cpu_s']:.2f} s" for r in timed) + ". "
             "The seed 001 scenarios use it; `tests/test_coupling.py` checks it on a short run.",
             ""]
-    lines += [
-        "**Reading the table.**",
-        "",
-        "* Order 0 (hold) converges at first order, as it must; it needs H = 1e-5 s for the "
-        "peak guiding force within 2.5 % (Jacobi) or 1.1 % (Gauss-Seidel), and loses "
-        "stability between 2e-5 and 4e-5 s (Jacobi) or 8e-5 and 1.6e-4 s (Gauss-Seidel): "
-        "the wheel-rail contact stiffness crosses the cut.",
-        "* Orders 1 and 2 are far more accurate at the same step, but their observed orders "
-        "are irregular (0.5-1.6): inside the FMUs RK4 runs at H, the lateral errors are "
-        "1e-4 of the peak or less, and the peak is sampled at the recording interval, so "
-        "coupling, integration and sampling errors of similar size mix. Order 2 "
-        "extrapolation goes unstable first (Jacobi at 8e-5 s: +21 %).",
-        "* The implicit solve's error barely falls with H: it is set by the tolerance of "
-        "the interface iteration (rtol 1e-6 on the rail signals) accumulated over the "
-        "steps as much as by H (0.8e-3 to 2.5e-3 of the lateral peak from 1.25e-4 to "
-        "5e-4 s), and its peak guiding force stays within "
-        "0.25 % up to 5e-4 s. At 1e-3 s a wheel unloads spuriously during the second "
-        "flange impact.",
-        "* The fastest accurate runs of the explicit schemes (order 1 at 8e-5 s) are within "
-        "15 % of the implicit solve's wall time but sit at their stability limit (order 1 "
-        "Jacobi fails at 1.6e-4 s); the implicit solve also has the margin of its step "
-        "halving.",
-        "",
-    ]
+    lines += reading(data) + [CRITERION, ""]
     lines += [f"![{p}](coupling/{p})" for p in plots] + [""]
     DOC.write_text("\n".join(lines))
+
+
+def reading(data: dict) -> list[str]:
+    """The observations on the table (the prose of the report)."""
+    return ["**Reading the table.**", "", *READING, ""]
+
+
+#: observations from the last regeneration (written by hand against its table)
+READING: list[str] = [
+    "* Both cases touch the flange: the 2.1 mm defect briefly at 0.4035 s (the guiding force "
+    "jumps to 10.9 kN and is back under 9.2 kN 0.1 ms later), the 4.6 mm one in full impacts "
+    "(68.1 kN at 0.517 s). The explicit schemes meet the contact stiffness across the cut "
+    "there: Jacobi order 0 is unstable from 4e-5 s, Gauss-Seidel order 0 from 1.6e-4 s (and "
+    "from 4e-5 s in the 4.6 mm impacts), Jacobi order 2 diverges from 8e-5 s; otherwise "
+    "orders 1 and 2 follow the lateral displacement to 1e-4-1e-3 of its peak, but on the "
+    "2.1 mm case their recorded guiding force carries "
+    "spurious spikes of +25 to +77 % at the flange touch at most steps (the spike lands on a "
+    "recorded instant or not: 2e-5 s happens to miss it), and on the 4.6 mm case they hold "
+    "1 % only up to 4e-5 s (Jacobi) or 8e-5 s (Gauss-Seidel).",
+    "* ros34pw2 with one internal step per communication step does not rescue the explicit "
+    "schemes: at 1.6e-4 s they do as RK4 does (Gauss-Seidel order 2 runs, 4 % off the peak "
+    "in the 4.6 mm impacts; the others derail or diverge), from 2.5e-4 s up all derail within "
+    "0.02-0.46 s, because the "
+    "instability is that of the coupling across the wheel-rail cut, not of the integrators "
+    "inside the FMUs.",
+    "* The implicit solve holds the peak within 0.04 % on the 2.1 mm case from 1.25e-4 to "
+    "1e-3 s with either integrator, its lateral error 0.4e-3 to 2e-3 of the peak. Through "
+    "the 4.6 mm impacts RK4 holds 0.25 % up to 5e-4 s and ros34pw2 only up to 2.5e-4 s "
+    "(+1.8 % at 5e-4 s); at 1e-3 s both derail during the first impacts (0.42 s with RK4, "
+    "0.52 s with ros34pw2), and at 2e-3 s both derail on the 2.1 mm case too. The default "
+    "must hold on the 4.6 mm case, which inherits it (`extends`).",
+    "* Cost: the implicit solve at 5e-4 s with RK4 at 2.5e-4 s inside takes 1.96 doSteps per "
+    "FMU per step (the effect criterion) and is the cheapest run within the tolerance on both "
+    "cases; ros34pw2 at 2.5e-4 s, its only admissible step, costs about 1.7 times more. "
+    "ros34pw2 at 1e-3 s would be the cheapest on the 2.1 mm case alone (0.7 s CPU on a "
+    "worker against 1.1 s) but does not survive the 4.6 mm impacts.",
+]
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--stop", type=float, default=0.86, help="simulated time [s]")
+    parser.add_argument("--cases", default=",".join(CASES),
+                        help="comma-separated cases, of: " + ", ".join(CASES))
     parser.add_argument("--workers", type=int, default=None, help="local worker processes")
     parser.add_argument("--scheduler", default=None, help="address of a Dask scheduler")
     parser.add_argument("--repeats", type=int, default=3,
-                        help="timed repetitions of each scheme's fastest accurate run")
+                        help="timed repetitions of each candidate (median CPU time)")
+    parser.add_argument("--timing-only", action="store_true",
+                        help="measure the candidates' CPU times again, the accuracy runs "
+                             "kept from the saved JSON")
+    parser.add_argument("--rescore", action="store_true",
+                        help="the errors again from the saved runs (results/coupling_study), "
+                             "then the CPU times, the runs' other figures kept")
     parser.add_argument("--report-only", action="store_true",
                         help="rewrite the report from the saved JSON")
     args = parser.parse_args()
-    if args.report_only:
+    cases = args.cases.split(",")
+    bad = [c for c in cases if c not in CASES]
+    if bad or DEFAULT_CASE not in cases:
+        raise SystemExit(f"--cases {args.cases}: choose among {', '.join(CASES)}, "
+                         f"{DEFAULT_CASE} included")
+    if args.report_only or args.timing_only or args.rescore:
         data = json.loads(DATA.read_text())
+        if args.rescore:
+            rescore(data)
+        if args.timing_only or args.rescore:
+            timing(data, args.repeats)
     else:
-        data = measure(args.stop, args.workers, args.scheduler, args.repeats)
+        data = measure(args.stop, cases, args.workers, args.scheduler, args.repeats)
+    if not args.report_only:
         PLOTS.mkdir(parents=True, exist_ok=True)
         DATA.write_text(json.dumps(data, indent=1) + "\n")
     write_report(data, plot(data))
