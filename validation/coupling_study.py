@@ -7,9 +7,9 @@ reference (regenerates ``docs/coupling.md`` and ``docs/coupling/*``).
     python validation/coupling_study.py --report-only  # table and plot from the JSON
 
 The cases are ``scenarios/y32_defect_2.1mm.toml`` (the default scenario: Y32 bogie + elastic
-track, 2.1 mm 18 m alignment defect at 66.22 m/s, on the tread) and
-``scenarios/y32_defect_4.6mm.toml`` (the same with the 4.6 mm defect: its first flange impacts
-at about 0.42 s, which inherits the default's coupling), both over 0-0.86 s.  The reference is
+track, 2.1 mm 18 m alignment defect at 66.22 m/s, which touches the flange once at 0.40 s)
+and ``scenarios/y32_defect_4.6mm.toml`` (the same with the 4.6 mm defect, in flange impacts
+from about 0.42 s, which inherits the default's coupling), both over 0-0.86 s.  The reference is
 the same models assembled into one ODE (``railcosim.analysis.monolithic``: DOP853, rtol 1e-8,
 atol 1e-10, given explicitly; sampled every 1e-5 s); its own accuracy is checked against
 rtol 1e-10.  Each scheme (Jacobi and Gauss-Seidel with input extrapolation of order 0, 1, 2;
@@ -430,7 +430,8 @@ def write_report(data: dict, plots: list[str]) -> None:
         f"{data['timing_date']}). Cases, each from 0 to {stop:g} s: "
         "`scenarios/y32_defect_2.1mm.toml`, the default scenario (Y32 bogie + elastic track "
         "over the 2.1 mm, 18 m alignment defect at 66.22 m/s; with Mazilu 2009's eq 18 "
-        "contact it stays on the tread), and `scenarios/y32_defect_4.6mm.toml`, the same over "
+        "contact it touches the flange once, at 0.40 s), and "
+        "`scenarios/y32_defect_4.6mm.toml`, the same over "
         "the 4.6 mm defect, which reaches the flange at about 0.42 s and inherits the "
         "default's coupling.",
         "",
