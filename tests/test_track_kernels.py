@@ -89,11 +89,23 @@ def test_input_history_state_round_trip_restores_the_points():
         hist.begin_step(1e-3 * k, 1e-3, np.array([k, -k, 2.0 * k]))
     state = hist.get_state()
     before = hist.evaluate(3.5e-3, np.zeros(3))
-    assert [s for s, _ in state[0]] == pytest.approx([1e-3, 2e-3, 3e-3])
+    points = hist.start_points
+    assert [s for s, _ in points] == pytest.approx([1e-3, 2e-3, 3e-3])
     hist.begin_step(4e-3, 1e-3, np.array([9.0, 9.0, 9.0]))
     assert not np.allclose(hist.evaluate(3.5e-3, np.zeros(3)), before)
     hist.set_state(state)
     np.testing.assert_array_equal(hist.evaluate(3.5e-3, np.zeros(3)), before)
+    for (s0, v0), (s1, v1) in zip(points, hist.start_points, strict=True):
+        assert s0 == s1
+        np.testing.assert_array_equal(v0, v1)
+    # the saved arrays are copies: later steps do not change a saved state
+    hist.begin_step(5e-3, 1e-3, np.array([7.0, 7.0, 7.0]))
+    hist.set_state(state)
+    np.testing.assert_array_equal(hist.evaluate(3.5e-3, np.zeros(3)), before)
+    # the older form, lists of points, is still accepted
+    hist.begin_step(6e-3, 1e-3, np.array([5.0, 5.0, 5.0]))
+    hist.set_state((points, hist.end_points))
+    assert [s for s, _ in hist.start_points] == pytest.approx([1e-3, 2e-3, 3e-3])
 
 
 _INTERPRETED = """
