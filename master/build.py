@@ -393,13 +393,17 @@ def build(names: list[str] | None = None, dest: Path | None = None, force: bool 
 # -- compile-cache warm-up ------------------------------------------------------------------
 
 #: Run by :func:`warm_up` in a fresh interpreter: each FMU (path, bundled package) through
-#: fmpy for two steps of 2 ms, then the compile-cache figures of its kernels as JSON.
+#: fmpy for two steps of 2 ms with its default integrator (RK4) and two with the Rosenbrock-W
+#: one (the 060-EA scenarios' ros34pw2: its compiled loop is another kernel), then the
+#: compile-cache figures of its kernels as JSON.
 WARM_SCRIPT = """
 import json, sys
 from fmpy import simulate_fmu
 stats = {}
 for path, package in zip(sys.argv[1::2], sys.argv[2::2]):
     simulate_fmu(path, stop_time=0.004, output_interval=0.002, validate=False)
+    simulate_fmu(path, stop_time=0.004, output_interval=0.002, validate=False,
+                 start_values={"solver.method": "ros34pw2", "solver.step": 0.002})
     stats[package] = sys.modules[package + ".common.kernels"].cache_stats()
 print(json.dumps(stats))
 """
