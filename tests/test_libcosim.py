@@ -90,8 +90,21 @@ def locomotive() -> Scenario:
     return scenario
 
 
+def locomotive_on_grid() -> Scenario:
+    """The locomotive case with the Rosenbrock-W Jacobian refreshed every 10 ms, on the
+    1 ms communication grid: the FMU takes times within fmu_base.TIME_TOLERANCE as reached,
+    so libcosim's whole nanoseconds and our master's t refresh at the same step."""
+    scenario = locomotive()
+    rosenbrock = [c for c in scenario.components if c.parameters.get("solver.method") == "ros34pw2"]
+    assert len(rosenbrock) == 3             # the car body and both bogies
+    for comp in rosenbrock:
+        comp.parameters["solver.jacobian_interval"] = 0.01
+    return scenario
+
+
 @pytest.mark.parametrize("case, make", [("oscillator", oscillator),
                                         ("locomotive", locomotive),
+                                        ("locomotive_on_grid", locomotive_on_grid),
                                         ("oscillator_euler", oscillator_euler),
                                         ("default", default_short),
                                         ("bogie", bogie_on_track)])

@@ -72,6 +72,11 @@ from .model import Model, Parameter, ParameterError, Variable
 from .units import UNITS, check_unit
 
 
+#: [s] two communication points closer than this are the same instant (the round-off of
+#: t differs between hosts: libcosim counts whole nanoseconds)
+TIME_TOLERANCE = 1e-9
+
+
 class InputError(ValueError):
     """A value refused by fmi2SetReal (a non-finite input); the message names it."""
 
@@ -418,9 +423,11 @@ class ModelSlave(FastRealAccess, Fmi2Slave):
         point, quantities that every trial of the step shares, so that a step repeated from
         a restored state with the same inputs is bit for bit the first.  The last one
         computed is remembered by that point (time, state and inputs, bitwise), so the
-        trials after the first do not pay for it again."""
+        trials after the first do not pay for it again.  Times within ``TIME_TOLERANCE`` of
+        the refresh time count as reached: hosts differ in the round-off of t (libcosim counts
+        whole nanoseconds), and a refresh must not move by a step with it."""
         jac = self._jac
-        if jac is None or not t < jac[0] + self._jac_interval:
+        if jac is None or not t < jac[0] + self._jac_interval - TIME_TOLERANCE:
             key = (t, self._x.tobytes(), self._u_good.tobytes(), self._jac_kind)
             memo = self._jac_memo
             if memo is not None and memo[0] == key:
