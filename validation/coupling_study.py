@@ -554,14 +554,14 @@ READING: list[str] = [
     "* The implicit solve holds the peak within 0.04 % on the 2.1 mm case from 1.25e-4 to "
     "1e-3 s with either integrator, its lateral error 0.4e-3 to 2e-3 of the peak. Through "
     "the 4.6 mm impacts RK4 holds 0.25 % up to 5e-4 s and ros34pw2 only up to 2.5e-4 s "
-    "(+1.8 % at 5e-4 s); at 1e-3 s both derail during the first impacts (0.42 s with RK4, "
+    "(+1.9 % at 5e-4 s); at 1e-3 s both derail during the first impacts (0.42 s with RK4, "
     "0.52 s with ros34pw2), and at 2e-3 s both derail on the 2.1 mm case too. The default "
     "must hold on the 4.6 mm case, which inherits it (`extends`).",
     "* Cost: the implicit solve at 5e-4 s with RK4 at 2.5e-4 s inside takes 1.96 doSteps per "
     "FMU per step (the effect criterion) and is the cheapest run within the tolerance on both "
-    "cases; ros34pw2 at 2.5e-4 s, its only admissible step, costs about 1.7 times more. "
-    "ros34pw2 at 1e-3 s would be the cheapest on the 2.1 mm case alone (0.7 s CPU on a "
-    "worker against 1.1 s) but does not survive the 4.6 mm impacts.",
+    "cases; ros34pw2 at 2.5e-4 s, its only admissible step, costs about 1.6 times more. "
+    "ros34pw2 at 1e-3 s would be as cheap as RK4 at 1e-3 s on the 2.1 mm case alone (0.5 s "
+    "CPU on a worker against 0.8 s at 5e-4 s) but does not survive the 4.6 mm impacts.",
 ]
 
 
