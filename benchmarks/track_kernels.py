@@ -35,10 +35,12 @@ import os
 import statistics
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from percall import cpu_per_call, serve  # noqa: E402
 
 DEFECT = {"irregularity.kind": "defect", "irregularity.defect_lateral_amplitude": 2.1e-3,
           "irregularity.defect_wavelength": 18.0, "irregularity.defect_start": 10.0}
@@ -86,25 +88,10 @@ def calls(package: str) -> dict[str, tuple]:
     return out
 
 
-def cpu_per_call(functions: dict, number: int) -> dict[str, float]:
-    """CPU time [us] of one call of each function, from ``number`` calls."""
-    out = {}
-    for label, (fn, x, u) in functions.items():
-        t0 = time.process_time()
-        for _ in range(number):
-            fn(0.1, x, u)
-        out[label] = (time.process_time() - t0) / number * 1e6
-    return out
-
-
 def worker(number: int) -> None:
     """One repeat per line read on stdin, its timings as a JSON line on stdout."""
     functions = calls("railcosim.fmus")
-    for fn, x, u in functions.values():
-        fn(0.1, x, u)                                   # warm
-    print("ready", flush=True)
-    for _ in sys.stdin:
-        print(json.dumps(cpu_per_call(functions, number)), flush=True)
+    serve(functions, number)
 
 
 def main() -> None:

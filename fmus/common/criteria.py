@@ -257,13 +257,19 @@ class SlidingMean:
         """Add the sample of the signals ``values`` at the distance run ``distance`` [m]
         (non-decreasing; ValueError otherwise) and drop the samples no window reaches now."""
         s, a, v, s_first = self.buffer
+        distance = self._checked(distance)
+        self.buffer = sliding_update(s, a, v, s_first, self.length, distance,
+                                     self._values(values))
+
+    def _checked(self, distance: float) -> float:
+        """``distance`` [m] as a float; ValueError if it is behind the newest sample's."""
+        s = self.buffer[0]
         distance = float(distance)
         if len(s) and distance < s[-1]:
             raise ValueError(f"SlidingMean: distance = {distance!r} m is behind the last "
                              f"sample's {float(s[-1])!r} m; the distance run must be "
                              "non-decreasing")
-        self.buffer = sliding_update(s, a, v, s_first, self.length, distance,
-                                     self._values(values))
+        return distance
 
     def mean(self) -> np.ndarray:
         """The sliding mean of each signal at the newest sample (zeros before any)."""
@@ -277,11 +283,7 @@ class SlidingMean:
         give (to the bit), leaving the buffer as it is: the mean at a point not yet
         accepted (an FMU's outputs between steps)."""
         s, a, v, s_first = self.buffer
-        distance = float(distance)
-        if len(s) and distance < s[-1]:
-            raise ValueError(f"SlidingMean: distance = {distance!r} m is behind the last "
-                             f"sample's {float(s[-1])!r} m; the distance run must be "
-                             "non-decreasing")
+        distance = self._checked(distance)
         out = np.empty(self.n_signals)
         sliding_mean_with(s, a, v, s_first, self.length, distance, self._values(values), out)
         return out
