@@ -67,6 +67,12 @@ CPU s per simulated s, peak guiding force against the monolithic reference:
   1.1 % of the reference, speed 3.6e-4); ros34pw2 0.5 ms 0.86 (x0.74; 1.6e-3, 4.4e-5);
   ros2 1 ms 0.47 but wrong (loads and tractive force collapse; right with
   solver.jacobian = "mechanical": 1.4e-2).
+
+These short windows do not decide a default: over the whole start-up ros34pw2 at 1 ms
+diverges on axle 5 from 24.5 s (the run fails at 27.8 s), so the 060-EA scenarios run
+ros34pw2 at 0.5 ms (scenarios/include/loco_060EA.toml); and through the 4.6 mm case's
+impacts at 0.42-0.52 s (beyond the 0.3 s above) ros34pw2 at H = 1 ms derails and at 0.5 ms
+is +1.86 % (docs/coupling.md), so the Y32 scenarios keep RK4 at 0.25 ms.
 """
 
 from __future__ import annotations
