@@ -195,7 +195,10 @@ class Assembly:
         ``params`` does not set; the models bound to its calculated parameters are rebuilt
         with the new values."""
         i = self.index(component)
-        self.explicit[component] = dict(params)
+        # the FMU's solver parameters (a scenario's component parameters carry them) are not
+        # the model's, as in from_scenario
+        params = {k: v for k, v in params.items() if k not in SOLVER_PARAMETER_NAMES}
+        self.explicit[component] = params
         self.models[i] = self._rebuilt(component, {**params, **self.bound_parameters(component)})
         self._bind({component})
 

@@ -23,6 +23,7 @@ import pytest
 from railcosim.analysis.monolithic import Assembly
 from railcosim.fmus.bogie.model import Y32BogieModel
 from railcosim.master import load_scenario, simulate
+from railcosim.master.algorithms import SOLVER_PARAMETER_NAMES
 from railcosim.master.errors import ScenarioError
 from railcosim.master.scenario import ConnectionSpec
 from railcosim.master.system import ParameterBinding, parameter_bindings
@@ -144,7 +145,10 @@ def test_the_fmi_run_binds_the_same_value_and_starts_at_rest(fmu_dir, tmp_path, 
                          "track.axle2.left.rail_lateral", "track.axle1.left.rail_vertical"]
     run = simulate(sc, tmp_path)
     assert run.completed, run.error
-    want = Y32BogieModel(sc.component("bogie").parameters).calculated_parameters()
+    # the component's parameters less the FMU's solver ones (not the model's)
+    model_params = {k: v for k, v in sc.component("bogie").parameters.items()
+                    if k not in SOLVER_PARAMETER_NAMES}
+    want = Y32BogieModel(model_params).calculated_parameters()
     bound = run.bound_parameters
     assert set(bound) == {"track.static.rail_lateral_force", "track.static.wheel_load"}
     for name, value in want.items():
