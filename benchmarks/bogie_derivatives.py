@@ -28,17 +28,13 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import json
-import os
-import statistics
-import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from percall import cpu_per_call, serve  # noqa: E402
+from percall import medians_by_mode, serve  # noqa: E402
 
 MODELS = ("Y32BogieModel", "CoCoBogieModel")
 
@@ -143,6 +139,7 @@ def main() -> None:
     if not kernels.COMPILED:
         sys.exit("the kernels are not compiled here (numba missing or RAILCOSIM_NUMBA=0)")
     functions = calls("railcosim.fmus", args.profile)
+    base = None
     if args.baseline is not None:
         sys.path.insert(0, str(args.baseline.resolve().parent))
         base = calls(args.baseline.name, args.profile)
@@ -153,29 +150,8 @@ def main() -> None:
             old = fn(0.1, x, u)
             rel = np.max(np.abs(new - old)) / max(np.max(np.abs(old)), 1e-300)
             print(f"{label}: current vs baseline, max|a-b|/max|b| = {rel:.3g}")
-    for fn, x, u in functions.values():
-        fn(0.1, x, u)                                   # compile or load the kernels
-    sub = subprocess.Popen(
-        [sys.executable, __file__, "--worker", "--profile", args.profile,
-         "--number", str(args.number)], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-        text=True, env={**os.environ, "RAILCOSIM_NUMBA": "0"})
-    assert sub.stdout.readline().strip() == "ready"
-    times: dict[str, dict[str, list[float]]] = {"compiled": {}, "interpreted": {},
-                                                 "baseline": {}}
-    for _ in range(args.repeat):
-        for label, value in cpu_per_call(functions, args.number).items():
-            times["compiled"].setdefault(label, []).append(value)
-        sub.stdin.write("go\n")
-        sub.stdin.flush()
-        for label, value in json.loads(sub.stdout.readline()).items():
-            times["interpreted"].setdefault(label, []).append(value)
-        if args.baseline is not None:
-            for label, value in cpu_per_call(base, args.number).items():
-                times["baseline"].setdefault(label, []).append(value)
-    sub.stdin.close()
-    sub.wait()
-    median = {mode: {k: statistics.median(v) for k, v in t.items()}
-              for mode, t in times.items()}
+    worker_args = ["--profile", args.profile, "--number", str(args.number)]
+    median = medians_by_mode(__file__, worker_args, functions, base, args.repeat, args.number)
     print(f"CPU time per call [us], median of {args.repeat} x {args.number} calls, "
           f"{args.profile} profile")
     head = f"{'model':15s} {'state':8s} {'call':12s} {'compiled':>9s} {'interpreted':>12s} " \
