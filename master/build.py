@@ -61,7 +61,8 @@ class FmuSpec:
     name: str
     module: str          # module path inside ``fmus``, e.g. "track.elastic"
     model_class: str     # class name in that module
-    packages: tuple[str, ...]   # sub-packages of ``fmus`` to bundle besides ``common``
+    packages: tuple[str, ...]   # sub-packages of ``fmus`` its model uses besides ``common``
+    #: (every sub-package is bundled all the same: ``bundled_packages``)
     description: str
 
 
@@ -244,10 +245,19 @@ def _replace_binary(fmu: Path, model_identifier: str, library: Path) -> None:
     os.replace(swapped, fmu)
 
 
+def bundled_packages(spec: FmuSpec) -> tuple[str, ...]:
+    """The sub-packages of ``fmus`` an FMU bundles: all of them, not only ``common`` and
+    ``spec.packages`` (those its model uses), so that every FMU carries the same source tree
+    as ``railcosim.fmus``, whose content is the compile cache's key (``fmus/common/kernels.py``):
+    the kernels compile once for every FMU and the in-process models, not once per bundle."""
+    return tuple(sorted(p.name for p in FMUS_DIR.iterdir()
+                        if p.is_dir() and (p / "__init__.py").is_file()))
+
+
 def source_files(spec: FmuSpec) -> list[Path]:
     """Every file the FMU bundles, in a fixed order."""
     files = []
-    for pkg in ("common", *spec.packages):
+    for pkg in bundled_packages(spec):
         files += sorted(p for p in (FMUS_DIR / pkg).rglob("*") if p.is_file()
                         and "__pycache__" not in p.parts)
     return [FMUS_DIR / "__init__.py", *files, Path(__file__).resolve()]
@@ -338,7 +348,7 @@ def build_one(spec: FmuSpec, dest: Path, force: bool = False) -> tuple[Path, boo
         pkg_dir = stage / package
         pkg_dir.mkdir()
         (pkg_dir / "__init__.py").write_text(f'"""railcosim sources bundled in {spec.name}."""\n')
-        for sub in ("common", *spec.packages):
+        for sub in bundled_packages(spec):
             shutil.copytree(FMUS_DIR / sub, pkg_dir / sub,
                             ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
         script = stage / f"{spec.name}.py"
