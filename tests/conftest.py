@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -31,3 +32,19 @@ def run_dir(tmp_path) -> Path:
     out = tmp_path / "out"
     out.mkdir()
     return out
+
+
+@pytest.fixture(scope="session")
+def c_host(tmp_path_factory) -> Path:
+    """The C host without Python (tests/data/fmi_host.c), compiled once; skips where there is
+    no C compiler or the FMUs carry pythonfmu's binary instead of railcosim's export layer."""
+    cc = build.c_compiler()
+    if cc is None:
+        pytest.skip("no C compiler ($CC, sysconfig CC or cc) to build the C host")
+    if build.export_binary().command is None:
+        pytest.skip("the FMUs carry pythonfmu's binary (railcosim's export layer not built)")
+    exe = tmp_path_factory.mktemp("c_host") / "fmi_host"
+    source = Path(__file__).resolve().parent / "data" / "fmi_host.c"
+    subprocess.run([*cc, "-O1", "-Wall", "-o", str(exe), str(source), "-ldl"],
+                   check=True, capture_output=True, text=True)
+    return exe

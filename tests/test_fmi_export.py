@@ -25,7 +25,6 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
 
 from railcosim.master import build
 
-HOST_SOURCE = Path(__file__).resolve().parent / "data" / "fmi_host.c"
 FMI2_ERROR, FMI2_FATAL = 3, 4
 
 
@@ -455,15 +454,8 @@ def _reference_run(hosts, params, links, watches, steps, h) -> list[float]:
 
 
 def test_a_c_host_without_python_runs_frees_reinstantiates_reloads_and_exits_cleanly(
-        fmu_paths, unzipped, tmp_path):
-    cc = build.c_compiler()
-    if cc is None:
-        pytest.skip("no C compiler ($CC, sysconfig CC or cc) to build the C host")
-    if build.export_binary().command is None:
-        pytest.skip("the FMUs carry pythonfmu's binary (railcosim's export layer not built)")
-    exe = tmp_path / "fmi_host"
-    subprocess.run([*cc, "-O1", "-Wall", "-o", str(exe), str(HOST_SOURCE), "-ldl"],
-                   check=True, capture_output=True, text=True)
+        fmu_paths, unzipped, tmp_path, c_host):
+    exe = c_host
     bogie = Host(fmu_paths["Y32Bogie"], unzipped["Y32Bogie"], "bogie")
     track = Host(fmu_paths["RigidTrack"], unzipped["RigidTrack"], "track")
     config, params, links, watches = _host_config(unzipped, bogie, track)

@@ -15,7 +15,6 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 from fmpy import extract, read_model_description
@@ -24,7 +23,6 @@ from railcosim.fmus.common import kernels
 from railcosim.master import build
 
 #: the C host of tests/test_fmi_export.py (no Python in it)
-HOST_SOURCE = Path(__file__).resolve().parent / "data" / "fmi_host.c"
 
 SCRIPT = """
 import json, sys
@@ -68,16 +66,9 @@ def test_fmu_runs_and_the_process_exits_cleanly(fmu_dir, name, mode):
 
 
 def test_a_c_host_runs_every_fmu_with_compiled_kernels_and_exits_cleanly(fmu_paths,
-                                                                          tmp_path):
+                                                                          tmp_path, c_host):
     _skip_without_numba("compiled")
-    cc = build.c_compiler()
-    if cc is None:
-        pytest.skip("no C compiler ($CC, sysconfig CC or cc) to build the C host")
-    if build.export_binary().command is None:
-        pytest.skip("the FMUs carry pythonfmu's binary (railcosim's export layer not built)")
-    exe = tmp_path / "fmi_host"
-    subprocess.run([*cc, "-O1", "-Wall", "-o", str(exe), str(HOST_SOURCE), "-ldl"],
-                   check=True, capture_output=True, text=True)
+    exe = c_host
     names = list(build.PRODUCT_FMUS)
     # no Python for the host: no preload, no PYTHONPATH/PYTHONHOME
     env = {k: v for k, v in _env("compiled").items()
