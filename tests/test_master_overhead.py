@@ -123,17 +123,28 @@ def test_recorded_outputs_are_those_of_the_accepted_step(fmu_dir, run_dir, algor
     assert np.max(np.abs(np.diff(x1))) > 1e-3        # the input changes between the rows
 
 
-def test_direct_calls_fail_like_fmpy_calls_naming_the_input(fmu_dir):
-    """A non-finite input through ``Component.put`` (fmi2SetReal on the preallocated
-    buffer) is refused by the FMU and raised as a ComponentError with its message; the
-    buffered get returns the outputs and ``get_reals`` agrees with it."""
-    comp = Component("m2_nan", description_for(fmu_dir / "OscillatorCoupling.fmu"))
-    variables = comp.description.variables
+def _stepped_coupling_mass(fmu_dir, name: str) -> Component:
+    """An OscillatorCoupling component ``name`` with the parameters M2, one 1 ms step done
+    (the caller closes it)."""
+    comp = Component(name, description_for(fmu_dir / "OscillatorCoupling.fmu"))
     try:
         comp.instantiate(0.0)
         comp.set_parameters(M2)
         comp.exit_initialization()
         comp.do_step(0.0, 1e-3)
+    except BaseException:
+        comp.close()
+        raise
+    return comp
+
+
+def test_direct_calls_fail_like_fmpy_calls_naming_the_input(fmu_dir):
+    """A non-finite input through ``Component.put`` (fmi2SetReal on the preallocated
+    buffer) is refused by the FMU and raised as a ComponentError with its message; the
+    buffered get returns the outputs and ``get_reals`` agrees with it."""
+    comp = _stepped_coupling_mass(fmu_dir, "m2_nan")
+    variables = comp.description.variables
+    try:
         out = comp.batch([variables["force"].vr, variables["x"].vr])
         assert list(comp.get(out)) == comp.get_reals(out.vrs)
         inputs = comp.batch([variables["x_other"].vr])
@@ -166,13 +177,9 @@ def test_a_batch_on_an_external_buffer_fills_it_in_place_and_refuses_a_bad_one(f
     """``RealBatch(vrs, out=...)``: a get lands in the given array itself (a slice of a
     larger table here, as the exchange's value table), no other element touched; a buffer
     of the wrong length, type or layout is refused naming what it must be."""
-    comp = Component("m2_buf", description_for(fmu_dir / "OscillatorCoupling.fmu"))
+    comp = _stepped_coupling_mass(fmu_dir, "m2_buf")
     variables = comp.description.variables
     try:
-        comp.instantiate(0.0)
-        comp.set_parameters(M2)
-        comp.exit_initialization()
-        comp.do_step(0.0, 1e-3)
         vrs = [variables["force"].vr, variables["x"].vr]
         table = np.full(5, -7.0)
         batch = RealBatch(vrs, out=table[1:3])
