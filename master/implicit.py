@@ -71,6 +71,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import implicit_kernels as kernels
 from .exchange import Exchange
 from .errors import CosimError
 from .system import System
@@ -128,9 +129,6 @@ class ImplicitInterface:
         # where each lagged input is set, and where its source value sits in the value table
         self._targets = sorted({c.target for c in lagged}, key=rank.get)
         self._src = np.array([exchange.index(c.source, c.output) for c in lagged], dtype=int)
-        first = int(self._src[0])
-        self._src_run = (slice(first, first + len(lagged)) if np.array_equal(
-            self._src, np.arange(first, first + len(lagged))) else self._src)
         # per target: the lagged inputs' positions in its input buffer, and in the iterate
         self._dst: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         for comp in self._targets:
@@ -142,7 +140,8 @@ class ImplicitInterface:
         self.n = len(lagged)
         units = [system.variable(c.target, c.input).unit for c in lagged]
         self._atol = np.array([rtol * TYPICAL.get(u, 1.0) for u in units])
-        self._atol2 = self._atol ** 2
+        # v of Broyden's update is dw over this (master/implicit_kernels.broyden)
+        self._divisor = self._atol ** 2 if scaled_broyden else np.ones(self.n)
         # the forward outputs (feeding components later in the order: the bogie's forces on
         # the track), their sensitivity to the lagged inputs (``effect`` criterion) and the
         # tolerance of the change the remaining residual would cause in them
@@ -159,16 +158,25 @@ class ImplicitInterface:
         #: output the accepted correction would cause, in effect tolerances
         self.effects: list[float] = []
         self.jacobian: np.ndarray | None = None
-        self._update = np.empty((self.n, self.n))     # Broyden's update, reused
+        #: J^-1, kept through Broyden's updates by Sherman-Morrison (None: computed again
+        #: from the Jacobian at the next Newton step); updates since it was computed
+        self._inverse: np.ndarray | None = None
+        self._inverse_updates = 0
         self._singular = False
         self._jacobian_step = 0.0
         self.halvings = 0
         self._scale = np.zeros(self.n)
-        self._history: list[np.ndarray] = []
+        # the last accepted lagged inputs (rows, oldest first) and their times [s]; the
+        # first ``self._kept`` rows from the end are valid
+        keep = max(2, predictor_order + 1)
+        self._history_t = np.zeros(keep)
+        self._history_w = np.zeros((keep, self.n))
+        self._kept = 0
         #: lagged inputs whose source output no iterate has changed in a finite-difference
         #: build (curvature, cant: functions of time alone); their columns are skipped
         self.exogenous = np.zeros(self.n, dtype=bool)
         self._exo = np.zeros(0, dtype=int)      # np.flatnonzero(self.exogenous)
+        self._src_exo = self._src[self._exo]     # their sources in the value table
         self.trials = 0
         self.jacobian_builds = 0
         self.jacobian_trials = 0
@@ -228,9 +236,8 @@ class ImplicitInterface:
             self._advance(t, h / 2, depth + 1)
             self._advance(t + h / 2, h / 2, depth + 1)
             return
-        keep = max(2, self.predictor_order + 1)
-        self._history = (self._history + [(t + h, w.copy())])[-keep:]
-        np.maximum(self._scale, np.abs(w), out=self._scale)
+        kernels.push(self._history_t, self._history_w, self._scale, t + h, w)
+        self._kept = min(self._kept + 1, self._history_t.size)
 
     def _solve(self, states, t: float, h: float) -> tuple[bool, np.ndarray, np.ndarray]:
         """Newton on the lagged inputs at t + h; the components end at the last trial.  A
@@ -245,35 +252,33 @@ class ImplicitInterface:
         at_w = True
         watch = self.skip_exogenous and self._exo.size > 0
         if watch:                      # the exogenous sources' values of this step
-            fixed = self.exchange.values[self._src[self._exo]]
+            fixed = self.exchange.values[self._src_exo]
         effect = self.criterion == "effect"
         if self.jacobian is None or self._jacobian_step != h:
             w, r, at_w = self._rebuild(states, t, h, w, r, effect)
-        f = self._forward.copy()
+        f = self._forward             # a new array at every trial: no copy needed
         tol = self._tol(w)
         err = None                     # the scaled norm |r / tol| once it is needed
         stalls = 0
         converged = False
         for it in range(self.max_iterations + 1):
-            if _within(r, tol):
+            if kernels.within(r, tol):
                 converged = True
                 break
             try:
-                dw = -np.linalg.solve(self.jacobian, r)
+                dw = self._newton_step(r)
             except np.linalg.LinAlgError:
                 self._singular = True
                 return False, w, r
-            if self.criterion == "correction" and self._trusted and _within(dw, tol):
+            if self.criterion == "correction" and self._trusted and kernels.within(dw, tol):
                 converged = True       # the iterate is within tolerance of the solution
                 break
             if effect and self._trusted and at_w:
-                df = self.effect_jacobian @ dw
-                ftol = self.effect_rtol * np.maximum(np.abs(f), self._fscale) + self._fatol
-                etol = tol * (self.effect_rtol / self.rtol)
-                if _within(df, ftol) and _within(dw, etol) and _within(r + dw, etol):
+                df, largest = self._effect_test(dw, r, f, tol)
+                if largest >= 0:
                     # a linearly implicit step: the states of this trial, the interface
                     # values corrected by the Newton step (the outputs by its effect)
-                    self.effects.append(float(np.max(np.abs(df) / ftol)))
+                    self.effects.append(largest)
                     w = w + dw
                     self.exchange.values[self._src] = w
                     self.exchange.values[self._fsrc] = f + df
@@ -284,23 +289,23 @@ class ImplicitInterface:
                 break
             w_new = w + dw
             r_new = self._trial(states, t, h, w_new)
-            f_new = self._forward.copy()
+            f_new = self._forward
             at_w = True
             if watch:
                 n_exo = self._exo.size
                 watch = self._unmark_changed(fixed)
                 if watch and self._exo.size != n_exo:
-                    fixed = self.exchange.values[self._src[self._exo]]
+                    fixed = self.exchange.values[self._src_exo]
             tol_new = self._tol(w_new)
-            if _within(r_new, tol_new):
+            if kernels.within(r_new, tol_new):
                 self._broyden(dw, r_new - r, f_new - f)
                 self._trusted = True
                 w, r, tol = w_new, r_new, tol_new
                 converged = True
                 break
-            err_new = np.linalg.norm(r_new / tol_new)
+            err_new = kernels.scaled_norm(r_new, tol_new)
             if err is None:
-                err = np.linalg.norm(r / tol)
+                err = kernels.scaled_norm(r, tol)
             if err_new > self.stall_ratio * err:
                 # stalled: the Jacobian changed (contact opened or closed): a rank-one
                 # update first where ``broyden_first``, else (or stalled again) rebuild it
@@ -310,7 +315,7 @@ class ImplicitInterface:
                     self._trusted = False
                 else:
                     w_new, r_new, at_w = self._rebuild(states, t, h, w_new, r_new, effect)
-                    f_new = self._forward.copy()
+                    f_new = self._forward
                     tol_new = self._tol(w_new)
                     err_new = None
             else:
@@ -343,32 +348,46 @@ class ImplicitInterface:
             ex.send(n)
             comp.do_step(t, h)
             ex.read(n)
-        if self._effect:
-            self._forward[:] = ex.values[self._fsrc]
-        return w - ex.values[self._src_run]
+        r, self._forward = kernels.residual(w, ex.values, self._src, self._fsrc)
+        return r
 
     def _predict(self, t_end: float) -> np.ndarray:
         """Lagged inputs at ``t_end`` [s], extrapolated in time by the polynomial of degree
         ``predictor_order`` (or less while fewer steps are accepted) through the last
         accepted values (Lagrange's form, any step sizes)."""
-        if not self._history:
+        if not self._kept:
             return self.exchange.values[self._src].copy()
-        if self.predictor_order == 1 and len(self._history) >= 2:
-            (t0, w0), (t1, w1) = self._history[-2:]
+        times, nodes = self._history_t, self._history_w
+        if self.predictor_order == 1 and self._kept >= 2:
+            (t0, t1), (w0, w1) = times[-2:], nodes[-2:]
             return w1 + (w1 - w0) * (t_end - t1) / (t1 - t0)
-        nodes = self._history[-(self.predictor_order + 1):]
-        times = [tk for tk, _ in nodes]
-        out = np.zeros(self.n)
-        for i, (ti, wi) in enumerate(nodes):
-            weight = 1.0
-            for j, tj in enumerate(times):
-                if j != i:
-                    weight *= (t_end - tj) / (ti - tj)
-            out += weight * wi
-        return out
+        m = min(self.predictor_order + 1, self._kept)
+        return kernels.lagrange(times[-m:], nodes[-m:], t_end)
 
     def _tol(self, w: np.ndarray) -> np.ndarray:
-        return self.rtol * np.maximum(np.abs(w), self._scale) + self._atol
+        """The tolerances of the lagged inputs at ``w`` (the class docstring's rtol rule)."""
+        return kernels.tolerance(w, self._scale, self.rtol, self._atol)
+
+    def _newton_step(self, r: np.ndarray) -> np.ndarray:
+        """The Newton correction -J^-1 r through the kept inverse (computed from the
+        Jacobian where there is none, and every ``INVERSE_REFRESH`` rank-one updates, so
+        that its drift stays bounded); np.linalg.LinAlgError where J is singular."""
+        if self._inverse is None or self._inverse_updates >= INVERSE_REFRESH:
+            self._inverse = None
+            self._inverse = np.linalg.inv(self.jacobian)
+            self._inverse_updates = 0
+        return kernels.newton_step(self._inverse, self.jacobian, r)
+
+    def _effect_test(self, dw: np.ndarray, r: np.ndarray, f: np.ndarray,
+                     tol: np.ndarray) -> tuple[np.ndarray, float]:
+        """The ``effect`` criterion's tests of the correction ``dw`` after a trial with
+        residual ``r``, forward outputs ``f`` and tolerances ``tol``: the forward outputs'
+        change df = G dw within effect_rtol max(|f|, their largest so far) + effect_rtol
+        TYPICAL, and dw and r + dw within tol * effect_rtol / rtol.  Returns df and, where
+        all three hold, the largest |df| over its tolerance, else -1."""
+        df, largest = kernels.effect_test(self.effect_jacobian, dw, r, f, self._fscale,
+                                          self._fatol, tol, self.effect_rtol, self.rtol)
+        return df, float(largest)
 
     def _rebuild(self, states, t, h, w, r, effect: bool):
         """Build the Jacobian at ``w``; return the iterate, its residual and whether the
@@ -410,7 +429,9 @@ class ImplicitInterface:
             last = (wk, rk)
         self.exogenous = ~changed if skip is None else self.exogenous & ~changed
         self._exo = np.flatnonzero(self.exogenous)
+        self._src_exo = self._src[self._exo]
         self.jacobian = jac
+        self._inverse = None
         self._jacobian_step = h
         self.jacobian_builds += 1
         self._trusted = True
@@ -421,29 +442,29 @@ class ImplicitInterface:
         from ``fixed`` (their values at the first trial of this step): an iterate changed
         them (a contact that was open in the first build, say)."""
         exo = self._exo
-        moved = self.exchange.values[self._src[exo]] != fixed
-        if moved.any():
+        if kernels.any_moved(self.exchange.values, self._src_exo, fixed):
+            moved = self.exchange.values[self._src_exo] != fixed
             self.exogenous[exo[moved]] = False
             self._exo = exo = np.flatnonzero(self.exogenous)
+            self._src_exo = self._src[exo]
         return exo.size > 0
 
     def _broyden(self, dw: np.ndarray, dr: np.ndarray, df: np.ndarray) -> None:
-        """Broyden's rank-one update J += (dr - J dw) v^T / (v^T dw), in place (the same
-        operations as ``np.outer(...) / denom`` without its temporaries): v = dw (the
+        """Broyden's rank-one update J += (dr - J dw) v^T / (v^T dw), in place: v = dw (the
         least change of J in the Frobenius norm), or with ``scaled_broyden`` v = dw / a**2
         with a the absolute tolerances (the least change of J measured in tolerances, so
-        that the velocities' large numbers do not make the update one of them alone)."""
-        v = dw / self._atol2 if self.scaled_broyden else dw
-        denom = float(v @ dw)
-        if denom > 0:
-            update = np.multiply.outer(dr - self.jacobian @ dw, v, out=self._update)
-            update /= denom
-            self.jacobian += update
-            if self._effect:
-                self.effect_jacobian += np.multiply.outer(
-                    (df - self.effect_jacobian @ dw) / denom, v)
+        that the velocities' large numbers do not make the update one of them alone); the
+        effect criterion's G the same way, and the kept inverse by Sherman-Morrison
+        (``implicit_kernels.broyden``; dropped where that is ill-conditioned)."""
+        inverse = self._inverse
+        status = kernels.broyden(self.jacobian, self.effect_jacobian,
+                                 self.jacobian if inverse is None else inverse,
+                                 inverse is not None, dw, dr, df, self._divisor, self._effect)
+        if status == 2:
+            self._inverse = None
+        elif status == 1:
+            self._inverse_updates += 1
 
 
-def _within(r: np.ndarray, tol: np.ndarray) -> bool:
-    """Every residual within its tolerance (same unit)."""
-    return bool((np.abs(r) <= tol).all())
+#: Broyden updates of the kept inverse after which it is computed again from the Jacobian
+INVERSE_REFRESH = 64
