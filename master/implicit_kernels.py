@@ -100,7 +100,7 @@ def push(times, nodes, scale, t, w):
         nodes[i, :] = nodes[i + 1, :]
     times[m - 1] = t
     nodes[m - 1, :] = w
-    np.maximum(scale, np.abs(w), scale)
+    scale[:] = np.maximum(scale, np.abs(w))
 
 
 @kernel

@@ -424,3 +424,115 @@ def test_a_bad_option_is_refused_naming_it(option, value):
     with pytest.raises(CosimError) as err:
         ball_on_floor(hertz, 1e-3, 1, **{option: value})
     assert option in str(err.value) and repr(value) in str(err.value)
+
+
+# -- the compiled kernels of the solve (master/implicit_kernels.py) ------------------------
+def _kernel_cases(rng):
+    """Arguments of every kernel of ``implicit_kernels`` (a fresh set per call: some update
+    their arrays in place), by name."""
+    n, m = 7, 5
+    w, r, tol = rng.normal(size=n), 1e-3 * rng.normal(size=n), np.full(n, 2e-3)
+    values, src, fsrc = rng.normal(size=20), rng.permutation(20)[:n], np.arange(12, 12 + m)
+    jac = np.eye(n) * 3.0 + rng.normal(size=(n, n))
+    sens, dw = rng.normal(size=(m, n)), 1e-4 * rng.normal(size=n)
+    return {
+        "within": (r, tol),
+        "tolerance": (w, np.abs(rng.normal(size=n)), 1e-6, np.full(n, 1e-9)),
+        "scaled_norm": (r, tol),
+        "residual": (w, values, src, fsrc),
+        "lagrange": (np.array([0.0, 5e-4, 1e-3]), rng.normal(size=(3, n)), 1.5e-3),
+        "push": (np.array([0.0, 5e-4, 1e-3]), rng.normal(size=(3, n)),
+                 np.abs(rng.normal(size=n)), 1.5e-3, w),
+        "newton_step": (np.linalg.inv(jac), jac, r),
+        "broyden": (jac, sens, np.linalg.inv(jac), True, dw, rng.normal(size=n),
+                    rng.normal(size=m), np.full(n, 1e-12), True),
+        "effect_test": (sens, dw, 1e-4 * rng.normal(size=n), 1e4 * rng.normal(size=m),
+                        np.zeros(m), np.ones(m), np.full(n, 1e-2), 1e-4, 1e-6),
+        "any_moved": (values, src, values[src] + (np.arange(n) == 3)),
+    }
+
+
+def _flat(result) -> list[np.ndarray]:
+    items = result if isinstance(result, tuple) else (result,)
+    return [np.atleast_1d(np.asarray(x, dtype=float)) for x in items]
+
+
+@pytest.mark.skipif(not __import__("railcosim.master.implicit_kernels",
+                                   fromlist=["COMPILED"]).COMPILED,
+                    reason="numba not installed or RAILCOSIM_NUMBA=0")
+def test_the_compiled_kernels_agree_with_the_plain_functions():
+    """Every kernel of the solve, compiled by numba and interpreted, on the same arguments:
+    the results and the arrays it updates in place agree to 1e-12 relative."""
+    from railcosim.master import implicit_kernels as kernels
+
+    assert set(_kernel_cases(np.random.default_rng(0))) == set(kernels.PLAIN)
+    for name in kernels.PLAIN:
+        compiled_args = _kernel_cases(np.random.default_rng(1))[name]
+        plain_args = _kernel_cases(np.random.default_rng(1))[name]
+        compiled = getattr(kernels, name)
+        assert compiled is not kernels.PLAIN[name]
+        got, want = compiled(*compiled_args), kernels.PLAIN[name](*plain_args)
+        for a, b in zip(_flat(got) + [x for x in compiled_args if isinstance(x, np.ndarray)],
+                        _flat(want) + [x for x in plain_args if isinstance(x, np.ndarray)]):
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=0, err_msg=name)
+
+
+def test_the_kept_inverse_follows_broydens_updates():
+    """Newton steps through the inverse carried by Sherman-Morrison over 200 rank-one
+    updates of a 30 x 30 Jacobian (refined once against J) equal np.linalg.solve's to
+    1e-12 of their size; the update of J itself is the closed form's."""
+    from railcosim.master import implicit_kernels as kernels
+
+    rng = np.random.default_rng(2)
+    n = 30
+    jac = np.eye(n) * 5.0 + rng.normal(size=(n, n))
+    inverse, sens = np.linalg.inv(jac), np.zeros((0, n))
+    divisor = rng.uniform(0.5, 2.0, size=n) ** 2
+    for _ in range(200):
+        dw, dr = rng.normal(size=n), rng.normal(size=n)
+        expected = jac + np.outer(dr - jac @ dw, dw / divisor) / ((dw / divisor) @ dw)
+        status = kernels.broyden(jac, sens, inverse, True, dw, dr, np.zeros(0), divisor,
+                                 False)
+        assert status == 1
+        np.testing.assert_allclose(jac, expected, rtol=1e-13, atol=1e-13)
+        r = rng.normal(size=n)
+        dw_solve = -np.linalg.solve(jac, r)
+        assert np.max(np.abs(kernels.newton_step(inverse, jac, r) - dw_solve)) \
+            < 1e-12 * np.max(np.abs(dw_solve))
+
+
+def test_the_solve_with_the_plain_kernels_takes_the_same_steps(monkeypatch):
+    """The Hertzian bounce with the compiled kernels and with every kernel replaced by its
+    plain function (the fallback without numba): the same trials, heights equal to 1e-12
+    of the drop height."""
+    from railcosim.master import implicit_kernels as kernels
+
+    h_fast, s_fast = ball_on_floor(hertz, 1e-3, 200)
+    for name, plain in kernels.PLAIN.items():
+        monkeypatch.setattr(kernels, name, plain)
+    h_plain, s_plain = ball_on_floor(hertz, 1e-3, 200)
+    assert s_plain.step_trials == s_fast.step_trials
+    assert s_plain.stats() == s_fast.stats()
+    assert np.max(np.abs(h_plain - h_fast)) <= 1e-12 * DROP
+
+
+def test_without_numba_the_kernels_are_the_plain_functions():
+    """RAILCOSIM_NUMBA=0 in a fresh process: numba not imported by the kernels, every
+    kernel its plain function, and a Newton step through them right."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import numpy as np\n"
+            "from railcosim.master import implicit_kernels as k\n"
+            "assert not k.COMPILED and k.numba is None\n"
+            "assert all(getattr(k, n) is f for n, f in k.PLAIN.items())\n"
+            "J = np.array([[2.0, 1.0], [0.0, 4.0]]); r = np.array([1.0, 2.0])\n"
+            "dw = k.newton_step(np.linalg.inv(J), J, r)\n"
+            "assert np.allclose(J @ dw, -r, rtol=1e-14, atol=1e-14), dw\n"
+            "print('plain')\n")
+    env = dict(os.environ, RAILCOSIM_NUMBA="0")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "plain"
