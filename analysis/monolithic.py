@@ -6,7 +6,10 @@ connections are applied algebraically: within one right-hand-side evaluation the
 outputs are computed in an order found from their declared direct feed-through
 (``Model.output_dependencies``), each evaluation only where it settles outputs another model
 reads, so that every chain of direct feedthrough settles (as the master's initial exchange
-does) with the fewest evaluations (on the default scenario bogie, track, bogie); an algebraic
+does) with the fewest evaluations (on the default scenario bogie, track, bogie); an
+evaluation at inputs not settled yet asks a model only for the settled outputs read from it
+(``Model.selected_outputs``: the bogie's speed and position for the track, without its
+contact, about 1.3 us against 7 us for every output); an algebraic
 loop falls back to as many rounds over the scenario's order as there are components.  The
 order is made once into fixed programs of evaluations and index copies (``_LeanPlan``), so
 that a right-hand side costs the models' calls and little else (the assembly's own work
@@ -295,15 +298,8 @@ class Assembly:
         incoming = [[(ia, s, ib) for d, ia, s, ib in self.links if d == i] for i in range(n)]
         deps, needed, valid = [], [], []
         for m in self.models:
-            n_in, n_out = len(m.input_specs), len(m.output_specs)
-            declared = m.output_dependencies()
-            if declared is None:
-                dep = np.ones((n_out, n_in), dtype=bool)
-            else:
-                dep = np.zeros((n_out, n_in), dtype=bool)
-                for o, v in enumerate(m.output_specs):
-                    dep[o, [m.input_index(name) for name in declared[v.name]]] = True
-            deps.append(dep)
+            n_out = len(m.output_specs)
+            deps.append(_feedthrough(m))
             needed.append(np.zeros(n_out, dtype=bool))
             valid.append(np.zeros(n_out, dtype=bool))
         for _, _, s, ib in self.links:
@@ -364,7 +360,9 @@ class Assembly:
 
     def _run_lean(self, lean: "_LeanPlan", program: tuple, t: float, x: np.ndarray):
         """Run one of the programs of :meth:`_lean` at (t, x): the inputs of every model
-        (fresh arrays) and the outputs evaluated (None for a model not evaluated)."""
+        (fresh arrays) and the outputs evaluated (None for a model not evaluated; only
+        those selected when its last evaluation selects, which ``full_program``'s never
+        do)."""
         models, driven_inputs = self.models, self.driven
         us = [d.copy() for d in lean.defaults]
         ys: list = [None] * len(models)
@@ -375,8 +373,10 @@ class Assembly:
             if driven:
                 for k, value in driven_inputs[i]:
                     u[k] = value(x[sl], u) if callable(value) else value
-            if evaluate:
+            if evaluate is True:
                 ys[i] = models[i].outputs(t, x[sl], u)
+            elif evaluate is not False:     # the outputs read from it (_LeanPlan._program)
+                ys[i] = models[i].selected_outputs(t, x[sl], u, evaluate)
         return us, ys
 
     def _apply(self, i: int, x_i: np.ndarray, u: np.ndarray, ys: list, incoming) -> None:
@@ -487,13 +487,16 @@ class Assembly:
 
 class _LeanPlan:
     """:meth:`Assembly._plan` compiled into programs of operations ``(model, its state
-    slice, links to apply before, has it driven inputs?, evaluate its outputs?)``: ``rhs_program``
+    slice, links to apply before, has it driven inputs?, evaluate its outputs: True, False
+    or the output indices to select)``: ``rhs_program``
     (the plan's steps, then the links into every model from evaluations made after its
     last), ``full_program`` (steps and finals) and ``step_program`` (the steps the inputs of
     the models with a discrete state, ``stepping``, need: :func:`_needed`).  A link is
     applied only when its source has been evaluated since it was last applied to that
     target (the same numbers as applying every link at every step: the outputs of an
-    evaluation do not change).
+    evaluation do not change).  An evaluation followed by links into its own model (at
+    inputs not settled yet) of a model with its own ``Model.selected_outputs`` selects the
+    settled outputs read from it (:meth:`_program`).
     ``plan`` is the plan, or None for an algebraic loop; the rest is what it was made
     from."""
 
@@ -508,44 +511,96 @@ class _LeanPlan:
         incoming, steps, finals = plan
         self.defaults = [m.default_inputs() for m in asm.models]
         self.states = [(i, sl) for i, sl in enumerate(asm.slices) if sl.stop > sl.start]
-        self.rhs_program = self._program(asm, incoming, [i for i, _ in steps], asm.order)
-        self.full_program = self._program(asm, incoming, [i for i, _ in steps + finals], [])
+        self.deps = [_feedthrough(m) for m in asm.models]
+        self.rhs_program = self._program(asm, incoming, steps, asm.order)
+        self.full_program = self._program(asm, incoming, steps + finals, [])
         # the models with a discrete state (their own end_step) and the evaluations their
         # settled inputs need
         self.stepping = [i for i, m in enumerate(asm.models)
                          if type(m).end_step is not Model.end_step]
         self.step_program = self._program(
-            asm, incoming, _needed(incoming, [i for i, _ in steps], self.stepping),
+            asm, incoming, [steps[q] for q in _needed(incoming, [i for i, _ in steps],
+                                                      self.stepping)],
             self.stepping)
 
-    def _program(self, asm: Assembly, incoming, evaluations: list[int], tail: list[int]):
+    def _program(self, asm: Assembly, incoming, evaluations: list, tail: list[int]):
+        """The program of ``evaluations`` ((model, mask of its inputs settled there), in
+        order), then the links into the models of ``tail``."""
+        settled = [~(self.deps[i] & ~ok).any(axis=1) for i, ok in evaluations]
+        evaluations = [i for i, _ in evaluations]
         evaluated: dict[int, int] = {}          # model -> position of its latest evaluation
         applied: dict[tuple[int, int], int] = {}  # (target, link) -> source's position then
-        program = []
+        entries = []                            # (model, [(ia, source position, ib)], evaluate?)
 
         def links_into(i):
             out = []
             for no, (ia, s, ib) in enumerate(incoming[i]):
                 if s in evaluated and applied.get((i, no)) != evaluated[s]:
                     applied[(i, no)] = evaluated[s]
-                    out.append((_selector(ia), s, _selector(ib)))
-            return tuple(out)
+                    out.append((ia, evaluated[s], ib))
+            return out
 
         for pos, i in enumerate(evaluations):
-            program.append((i, asm.slices[i], links_into(i), i in self.driven_models, True))
+            entries.append((i, links_into(i), True))
             evaluated[i] = pos
         for i in tail:
             links = links_into(i)
             if links or i in self.driven_models:
-                program.append((i, asm.slices[i], links, i in self.driven_models, False))
+                entries.append((i, links, False))
+        # an evaluation followed by links into its own model is at inputs not settled yet:
+        # of a model that computes some outputs alone (its own Model.selected_outputs) only
+        # the settled outputs read from it are asked for (its unsettled ones, which no
+        # settled value depends on, are not passed on: their inputs keep their defaults
+        # until a later evaluation's), and the links read their positions in them
+        partial = [bool(evaluate) and type(asm.models[i]).selected_outputs
+                   is not Model.selected_outputs
+                   and any(j == i and later for j, later, _ in entries[pos + 1:])
+                   for pos, (i, _, evaluate) in enumerate(entries)]
+        for k, (i, links, evaluate) in enumerate(entries):
+            kept = []
+            for ia, q, ib in links:
+                if partial[q]:
+                    ok = settled[q][ib]
+                    ia, ib = np.asarray(ia)[ok], np.asarray(ib)[ok]
+                if len(ia):
+                    kept.append((ia, q, ib))
+            entries[k] = (i, kept, evaluate)
+        read: dict[int, set] = {}
+        for _, links, _ in entries:
+            for _, q, ib in links:
+                read.setdefault(q, set()).update(np.asarray(ib).tolist())
+        modes = [np.array(sorted(read.get(pos, ())), dtype=np.intp) if partial[pos]
+                 else evaluate for pos, (_, _, evaluate) in enumerate(entries)]
+        program = []
+        for (i, links, _), mode in zip(entries, modes):
+            ops = []
+            for ia, q, ib in links:
+                if partial[q]:
+                    ib = np.searchsorted(modes[q], ib)
+                ops.append((_selector(ia), evaluations[q], _selector(ib)))
+            if mode is not False or ops or i in self.driven_models:
+                program.append((i, asm.slices[i], tuple(ops), i in self.driven_models, mode))
         return tuple(program)
 
 
+def _feedthrough(model) -> np.ndarray:
+    """(outputs, inputs) bool matrix of ``model``'s declared direct feed-through
+    (``Model.output_dependencies``; every output on every input when it declares none)."""
+    n_in, n_out = len(model.input_specs), len(model.output_specs)
+    declared = model.output_dependencies()
+    if declared is None:
+        return np.ones((n_out, n_in), dtype=bool)
+    dep = np.zeros((n_out, n_in), dtype=bool)
+    for o, v in enumerate(model.output_specs):
+        dep[o, [model.input_index(name) for name in declared[v.name]]] = True
+    return dep
+
+
 def _needed(incoming, evaluations: list[int], targets: list[int]) -> list[int]:
-    """The evaluations (model indices, in order) of ``evaluations`` that the inputs of
-    ``targets`` after the last one depend on: each target's sources' last evaluations, and
-    recursively the last evaluations before each of those of its own sources.  Run alone
-    they give these inputs the same values as the whole list."""
+    """The positions in ``evaluations`` (model indices), in order, of the evaluations that
+    the inputs of ``targets`` after the last one depend on: each target's sources' last
+    evaluations, and recursively the last evaluations before each of those of its own
+    sources.  Run alone they give these inputs the same values as the whole list."""
     def last_before(s: int, p: int):
         return next((q for q in range(p - 1, -1, -1) if evaluations[q] == s), None)
 
@@ -557,7 +612,7 @@ def _needed(incoming, evaluations: list[int], targets: list[int]) -> list[int]:
             continue
         keep.add(q)
         todo.extend(last_before(s, q) for _, s, _ in incoming[evaluations[q]])
-    return [evaluations[q] for q in sorted(keep)]
+    return sorted(keep)
 
 
 def _selector(index: np.ndarray):

@@ -36,6 +36,7 @@ from pathlib import Path
 
 from railcosim.analysis.monolithic import Assembly, simulate_monolithic
 from railcosim.cli import DEFAULT_SCENARIO
+from railcosim.fmus.common.model import Model
 from railcosim.master import load_scenario
 
 MESSOUCI = "messouci_fig4.toml"
@@ -52,31 +53,45 @@ def _cpu(fn, repeat: int) -> tuple[float, object]:
 
 
 class _Timed:
-    """Wraps the ``derivatives`` and ``outputs`` of the given model classes with CPU timers
-    (class attributes, restored by :meth:`restore`), summed over all and per class."""
+    """Wraps the ``derivatives``, ``outputs`` and ``selected_outputs`` (a checkout that has
+    it: some outputs alone) of the given model classes with CPU timers (class attributes,
+    restored by :meth:`restore`), summed over all and per class; ``selected_outputs``
+    counts with the outputs (a call of it that falls back to ``outputs`` counts once)."""
 
     def __init__(self, classes):
         self.spent = {"derivatives": 0.0, "outputs": 0.0}
         self.calls = {"derivatives": 0, "outputs": 0}
         self.per_class: dict = {}
         self._saved = []
+        self._depth = 0
         for cls in set(classes):
-            for name in ("derivatives", "outputs"):
-                original = getattr(cls, name)
+            for name, kind in (("derivatives", "derivatives"), ("outputs", "outputs"),
+                               ("selected_outputs", "outputs")):
+                original = getattr(cls, name, None)
+                # the base class's selected_outputs (every output, then the choice) left
+                # alone: the assembly asks only a model that has its own
+                if original is None or (name == "selected_outputs"
+                                        and original is getattr(Model, name, None)):
+                    continue
                 self._saved.append((cls, name, cls.__dict__.get(name)))
-                setattr(cls, name, self._wrap(f"{cls.__name__}.{name}", name, original))
+                label = f"{cls.__name__}.{name.replace('selected_outputs', 'selected')}"
+                setattr(cls, name, self._wrap(label, kind, original))
 
-    def _wrap(self, label, name, original):
+    def _wrap(self, label, kind, original):
         self.per_class[label] = [0.0, 0]
 
-        def timed(model, t, x, u):
+        def timed(model, *args):
+            if self._depth:      # called by another timed method of a model: counted there
+                return original(model, *args)
+            self._depth += 1
             t0 = time.process_time()
             try:
-                return original(model, t, x, u)
+                return original(model, *args)
             finally:
                 dt = time.process_time() - t0
-                self.spent[name] += dt
-                self.calls[name] += 1
+                self._depth -= 1
+                self.spent[kind] += dt
+                self.calls[kind] += 1
                 self.per_class[label][0] += dt
                 self.per_class[label][1] += 1
         return timed

@@ -57,17 +57,27 @@ def adder_chain(order: list[str]) -> Scenario:
 
 
 class _Counted:
-    """Counts the ``outputs`` calls of every model of an assembly, by component."""
+    """Counts the ``outputs`` calls of every model of an assembly, by component, and its
+    ``selected_outputs`` calls (``selected``: component -> the output names asked for, per
+    call; those that fall back to ``outputs`` count there too)."""
 
     def __init__(self, asm: Assembly):
         self.calls = {n: 0 for n in asm.names}
+        self.selected = {n: [] for n in asm.names}
         for name, model in zip(asm.names, asm.models):
             model.outputs = self._wrap(name, model.outputs)
+            model.selected_outputs = self._wrap_selected(name, model, model.selected_outputs)
 
     def _wrap(self, name, outputs):
         def counted(t, x, u):
             self.calls[name] += 1
             return outputs(t, x, u)
+        return counted
+
+    def _wrap_selected(self, name, model, selected_outputs):
+        def counted(t, x, u, indices):
+            self.selected[name].append([model.output_specs[k].name for k in indices])
+            return selected_outputs(t, x, u, indices)
         return counted
 
 
@@ -102,15 +112,20 @@ def _default():
 
 def test_the_default_scenario_evaluates_the_track_once_per_right_hand_side():
     """The bogie's motion settles the track's rails, the rails its forces: bogie, track,
-    bogie (the track's outputs at the final forces only when every output is asked for)."""
+    bogie (the track's outputs at the final forces only when every output is asked for);
+    the first bogie evaluation gives only its speed and position (``selected_outputs``,
+    without the contact), the one at the settled rails every output."""
     asm = _default()
     rng = np.random.default_rng(0)
     x = asm.initial_state() + 1e-5 * rng.standard_normal(asm.n_states)
     counted = _Counted(asm)
     d = asm.rhs(0.2, x)
-    assert counted.calls == {"bogie": 2, "track": 1}
+    assert counted.calls == {"bogie": 1, "track": 1}
+    motion = ["vehicle.speed", "vehicle.position"]
+    assert counted.selected == {"bogie": [motion], "track": []}
     us, ys = asm.inputs_outputs(0.2, x)
-    assert counted.calls == {"bogie": 4, "track": 3}
+    assert counted.calls == {"bogie": 2, "track": 3}
+    assert counted.selected == {"bogie": [motion, motion], "track": []}
     # the right-hand side is the models' derivatives at the settled inputs, and every
     # output is that of the model at its settled inputs
     expected = np.concatenate([m.derivatives(0.2, x[sl], u)
@@ -118,6 +133,36 @@ def test_the_default_scenario_evaluates_the_track_once_per_right_hand_side():
     assert np.array_equal(d, expected)
     for m, sl, u, y in zip(asm.models, asm.slices, us, ys):
         assert np.array_equal(y, m.outputs(0.2, x[sl], u))
+
+
+@pytest.mark.parametrize("model, params", [("Y32BogieModel", {}),
+                                           ("CoCoBogieModel", {"speed.source": "carbody"})])
+def test_the_bogies_selected_outputs_are_its_outputs(model, params):
+    """Model.selected_outputs: the bogie's speed and position alone (kernels.motion, the
+    constant speed or the car body's inputs) bitwise what its outputs give, any other
+    choice from every output, and the track (the base class's default) the same."""
+    import railcosim.fmus.bogie.model as bogie_model
+
+    bogie = getattr(bogie_model, model)(params)
+    rng = np.random.default_rng(2)
+    x = bogie.initial_state() + 1e-5 * rng.standard_normal(bogie.n_states)
+    u = bogie.default_inputs()
+    if params:
+        for name, value in (("carbody.speed", 12.5), ("carbody.acceleration", 0.3),
+                            ("carbody.position", 41.0)):
+            u[bogie.input_index(name)] = value
+    motion = np.array([bogie.output_index("vehicle.position"),
+                       bogie.output_index("vehicle.speed")])
+    mixed = np.array([bogie.output_index("vehicle.speed"), 3, 17])
+    for t in (0.0, 0.37, 2.9):
+        for idx in (motion, mixed, motion[:1]):
+            assert np.array_equal(bogie.selected_outputs(t, x, u, idx),
+                                  bogie.outputs(t, x, u)[idx])
+    assert bogie.selected_outputs(0.37, x, u, motion)[1] == (12.5 if params else bogie.speed)
+    track = _default().model("track")
+    xt, ut = track.initial_state(), track.default_inputs()
+    assert np.array_equal(track.selected_outputs(0.2, xt, ut, np.array([4, 0])),
+                          track.outputs(0.2, xt, ut)[[4, 0]])
 
 
 def test_the_jacobians_reuse_of_evaluations_is_exact():
@@ -246,8 +291,8 @@ def test_the_reference_is_dop853_at_rtol_1e6_and_the_old_one_stays_selectable(tm
 def test_end_step_settles_only_the_inputs_of_the_models_with_a_discrete_state():
     """Assembly.end_step advances the bogie's sliding mean as its end_step at the settled
     inputs of inputs_outputs does, with the evaluations its inputs need (bogie for the
-    track's speed and position, track for the rails: not the bogie again for the track's
-    forces, the track having no discrete state)."""
+    track's speed and position, its selected_outputs alone, track for the rails: not the
+    bogie again for the track's forces, the track having no discrete state)."""
     a, b = _default(), _default()
     rng = np.random.default_rng(1)
     x0 = a.initial_state()
@@ -255,7 +300,9 @@ def test_end_step_settles_only_the_inputs_of_the_models_with_a_discrete_state():
         x = x0 + 1e-4 * k * rng.standard_normal(a.n_states)
         counted = _Counted(a)
         a.end_step(t, x)
-        assert counted.calls == {"bogie": 1, "track": 1}
+        assert counted.calls == {"bogie": 0, "track": 1}
+        assert counted.selected == {"bogie": [["vehicle.speed", "vehicle.position"]],
+                                    "track": []}
         us, _ = b.inputs_outputs(t, x)
         for m, sl, u in zip(b.models, b.slices, us):
             m.end_step(t, x[sl], u)

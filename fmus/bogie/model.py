@@ -187,6 +187,11 @@ class BogieModel(Model):
                "mean_length": self._y_over_q_mean.length}
         self._or = pack([orr[k] for k in OR_FIELDS])
         self._result = np.zeros((len(RESULT_ROWS), 2 * nw))   # the diagnostics, per wheel
+        # the outputs ``selected_outputs`` takes from ``kernels.motion`` alone: output
+        # index -> position in its (speed, acceleration, position)
+        names = [v.name for v in self.output_specs]
+        self._motion_picks = {names.index("vehicle.speed"): 0,
+                              names.index("vehicle.position"): 2}
 
     def _rates(self, t, x, u) -> np.ndarray:
         """[velocities, accelerations] at (t [s], x, u): one call of ``kernels.bogie_rates``,
@@ -583,6 +588,19 @@ class BogieModel(Model):
         # (t, x, u)
         self._last_point = (t, x.tobytes(), u.tobytes(), float(self._kernel_work[-2]), rates)
         return y
+
+    def selected_outputs(self, t, x, u, indices):
+        """The outputs ``indices`` at (t [s], x, u) (``Model.selected_outputs``): when they
+        are only ``vehicle.speed`` [m/s] and ``vehicle.position`` [m], from ``kernels.motion``
+        alone (the constant speed, or the car body's inputs; the same numbers as
+        :meth:`outputs`, without the contact), else from every output."""
+        picks = self._motion_picks
+        try:
+            rows = [picks[k] for k in indices.tolist()]
+        except KeyError:
+            return self.outputs(t, x, u)[indices]
+        point = motion(float(t), np.ascontiguousarray(u, dtype=float), self._mi, self._mr)
+        return np.array([point[r] for r in rows])
 
     def end_step(self, t, x, u) -> None:
         """Add every wheel's Y/Q at the accepted point (t [s], x, u) to the sliding mean, at

@@ -381,6 +381,18 @@ class Model:
         """Output vector at time ``t`` [s]."""
         raise NotImplementedError
 
+    def selected_outputs(self, t: float, x: np.ndarray, u: np.ndarray,
+                         indices: np.ndarray) -> np.ndarray:
+        """The outputs at positions ``indices`` (an integer array into ``output_specs``) at
+        time ``t`` [s], state ``x`` and inputs ``u``, in that order, each in its spec's SI
+        unit: the same numbers as ``outputs(t, x, u)[indices]``, which this default computes.
+        A model overrides it where some outputs cost far less alone (the bogie's running
+        speed [m/s] and track position [m] come from the time and the car body's inputs,
+        without its contact).  The monolithic right-hand side
+        (``railcosim.analysis.monolithic``) asks for it at an evaluation whose inputs are
+        not settled yet, for the outputs another model reads from it."""
+        return self.outputs(t, x, u)[indices]
+
     # -- discrete state ------------------------------------------------------------------
     def end_step(self, t: float, x: np.ndarray, u: np.ndarray) -> None:
         """Advance the model's discrete state (e.g. the buffer of a sliding mean over track,
