@@ -66,6 +66,13 @@ class Exchange:
         for n, idx in self.write_from.items():
             run = idx.size and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size))
             self._runs[n] = slice(int(idx[0]), int(idx[0]) + idx.size) if run else None
+        #: per component with inputs, what ``inputs`` needs in one look-up: its input
+        #: buffer, the view of the table its sources form where they are a run (the table
+        #: is only ever updated in place, so the view stays valid) or None, and their indices
+        self._fills = {n: (batch.values,
+                           None if self._runs[n] is None else self.values[self._runs[n]],
+                           self.write_from[n])
+                       for n, batch in self._writes.items()}
 
     def index(self, comp: str, output: str) -> int:
         """Position of the connected output ``comp.output`` in the value table (any other
@@ -88,13 +95,12 @@ class Exchange:
     def inputs(self, name: str) -> np.ndarray:
         """The input buffer of ``name`` filled from the value table (ordered as
         ``write_inputs[name]``); ``send(name)`` sets what it holds."""
-        batch = self._writes[name]
-        run = self._runs[name]
+        buffer, run, sources = self._fills[name]
         if run is not None:
-            batch.values[:] = self.values[run]          # a view: no temporary
+            buffer[:] = run                             # a view: no temporary
         else:
-            np.take(self.values, self.write_from[name], out=batch.values)
-        return batch.values
+            np.take(self.values, sources, out=buffer)
+        return buffer
 
     def send(self, name: str) -> None:
         """One batched set of the input buffer of ``name``."""

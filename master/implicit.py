@@ -130,13 +130,17 @@ class ImplicitInterface:
         self._targets = sorted({c.target for c in lagged}, key=rank.get)
         self._src = np.array([exchange.index(c.source, c.output) for c in lagged], dtype=int)
         # per target: the lagged inputs' positions in its input buffer, and in the iterate
-        self._dst: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self._dst: dict[str, tuple[slice | np.ndarray, np.ndarray | None]] = {}
         for comp in self._targets:
             idx = [k for k, c in enumerate(lagged) if c.target == comp]
             pos = [exchange.input_position(comp, lagged[k].input) for k in idx]
             every = idx == list(range(len(lagged)))      # all of them, in order
-            self._dst[comp] = (np.array(pos, dtype=int),
+            run = pos == list(range(pos[0], pos[0] + len(pos)))    # contiguous in the buffer
+            self._dst[comp] = (slice(pos[0], pos[0] + len(pos)) if run
+                               else np.array(pos, dtype=int),
                                None if every else np.array(idx, dtype=int))
+        # per component in order: its Component and where the iterate goes (or None)
+        self._plan = [(n, exchange.components[n], self._dst.get(n)) for n in order]
         self.n = len(lagged)
         units = [system.variable(c.target, c.input).unit for c in lagged]
         self._atol = np.array([rtol * TYPICAL.get(u, 1.0) for u in units])
@@ -336,12 +340,10 @@ class ImplicitInterface:
         from the value table, the lagged inputs overwritten with ``w``."""
         ex = self.exchange
         self.trials += 1
-        for n in self.order:
-            comp = ex.components[n]
+        for n, comp, dst in self._plan:
             if restore:
                 comp.set_state(states[n])
             u = ex.inputs(n)
-            dst = self._dst.get(n)
             if dst is not None:
                 pos, idx = dst
                 u[pos] = w if idx is None else w[idx]
