@@ -62,6 +62,18 @@ three are needed: one step's force error on a mass hardly shows in its position 
 ball on a Hertzian floor, tests/test_implicit.py), so the input corrections are judged,
 not the outputs alone.
 
+The per-trial vector work (the residual, the tolerances and within-tolerance tests, the
+predictor's Lagrange extrapolation, Broyden's update, the effect criterion's tests) runs in
+compiled kernels (``railcosim.master.implicit_kernels``: numba, or the same functions
+interpreted with ``RAILCOSIM_NUMBA=0``), and the Newton step goes through a kept inverse of
+the Jacobian that Broyden's update carries along by Sherman-Morrison (refined once against
+J, recomputed from J at every build, every ``INVERSE_REFRESH`` updates and where the
+update is ill-conditioned) instead of an LU solve per iteration: master + FMI per trial
+77.9 -> 52.3 us CPU on the default scenario (``benchmarks/master_overhead.py --stop 0.3
+--repeat 3``, medians of 3 rounds, old and new alternately), the trials and the peak
+guiding force of 0.6 s of the 2.1 mm and 4.6 mm cases unchanged (results.csv within 6e-10
+of each signal's largest value).
+
 ``ImplicitInterface`` is a ``railcosim.master.algorithms.CouplingAlgorithm`` (registered
 there as "implicit"); it reaches the FMUs through the ``Exchange`` alone.  A step it cannot
 solve even in H / 2**max_halvings raises CosimError naming the worst lagged input.
