@@ -241,7 +241,7 @@ class Assembly:
         such order) the connections are applied in as many rounds as there are models."""
         lean = self._lean() if self.__dict__.get("_memo") is None else None
         if lean is not None:
-            return self._run_lean(lean, lean.full_program, t, x)
+            return lean.run_full(self.models, self.driven, t, x)
         return self._settle(t, x, full=True)
 
     def end_step(self, t: float, x: np.ndarray) -> None:
@@ -250,7 +250,7 @@ class Assembly:
         (those without are left alone, and so are the evaluations only their inputs need)."""
         lean = self._lean() if self.__dict__.get("_memo") is None else None
         if lean is not None:
-            us, _ = self._run_lean(lean, lean.step_program, t, x)
+            us, _ = lean.run_step(self.models, self.driven, t, x)
             for i in lean.stepping:
                 self.models[i].end_step(t, x[self.slices[i]], us[i])
             return
@@ -263,10 +263,7 @@ class Assembly:
         self.rhs_calls += 1
         lean = self._lean() if self.__dict__.get("_memo") is None else None
         if lean is not None:
-            us, _ = self._run_lean(lean, lean.rhs_program, t, x)
-            models = self.models
-            return np.concatenate([models[i].derivatives(t, x[sl], us[i])
-                                   for i, sl in lean.states])
+            return lean.run_rhs(self.models, self.driven, t, x)
         us, _ = self._settle(t, x, full=False)
         derivatives = self._derivatives
         return np.concatenate([derivatives(i, t, x[sl], u)
@@ -358,35 +355,13 @@ class Assembly:
         self._lean_cache = lean
         return lean.plan
 
-    def _run_lean(self, lean: "_LeanPlan", program: tuple, t: float, x: np.ndarray):
-        """Run one of the programs of :meth:`_lean` at (t, x): the inputs of every model
-        (fresh arrays) and the outputs evaluated (None for a model not evaluated; only
-        those selected when its last evaluation selects, which ``full_program``'s never
-        do)."""
-        models, driven_inputs = self.models, self.driven
-        us = [d.copy() for d in lean.defaults]
-        ys: list = [None] * len(models)
-        for i, sl, links, driven, evaluate in program:
-            u = us[i]
-            for ia, s, ib in links:
-                u[ia] = ys[s][ib]
-            if driven:
-                for k, value in driven_inputs[i]:
-                    u[k] = value(x[sl], u) if callable(value) else value
-            if evaluate is True:
-                ys[i] = models[i].outputs(t, x[sl], u)
-            elif evaluate is not False:     # the outputs read from it (_LeanPlan._program)
-                ys[i] = models[i].selected_outputs(t, x[sl], u, evaluate)
-        return us, ys
-
     def _apply(self, i: int, x_i: np.ndarray, u: np.ndarray, ys: list, incoming) -> None:
         """Model i's inputs ``u`` from the outputs ``ys`` evaluated so far, driven inputs
         after them."""
         for ia, s, ib in incoming:
             if ys[s] is not None:
                 u[ia] = ys[s][ib]
-        for k, value in self.driven.get(i, ()):
-            u[k] = value(x_i, u) if callable(value) else value
+        _drive(self.driven.get(i, ()), x_i, u)
 
     def _settle(self, t: float, x: np.ndarray, full: bool):
         """Inputs of every model at (t, x), connections applied, and the outputs: every
@@ -510,6 +485,7 @@ class _LeanPlan:
             return
         incoming, steps, finals = plan
         self.defaults = [m.default_inputs() for m in asm.models]
+        self.slices = list(asm.slices)
         self.states = [(i, sl) for i, sl in enumerate(asm.slices) if sl.stop > sl.start]
         self.deps = [_feedthrough(m) for m in asm.models]
         self.rhs_program = self._program(asm, incoming, steps, asm.order)
@@ -522,6 +498,49 @@ class _LeanPlan:
             asm, incoming, [steps[q] for q in _needed(incoming, [i for i, _ in steps],
                                                       self.stepping)],
             self.stepping)
+        self.run_rhs = self._compiled(self.rhs_program, rhs=True)
+        self.run_full = self._compiled(self.full_program, rhs=False)
+        self.run_step = self._compiled(self.step_program, rhs=False)
+
+    def _compiled(self, program: tuple, rhs: bool):
+        """``program`` as one Python function of (models, driven inputs, t, x) in straight
+        lines (no loop over its operations: about 3 us less per right-hand side on the
+        default scenario than interpreting it), looking the models' methods up at every
+        call.  It returns the models' derivatives, concatenated (``rhs``; those of the models
+        with states, at the inputs the program leaves), or the inputs of every model (fresh
+        arrays) and the outputs evaluated (None for a model not evaluated; only those
+        selected when its last evaluation selects, which ``full_program``'s never do)."""
+        n = len(self.defaults)
+        with_states = [i for i, _ in self.states]
+        used = sorted({i for i, *_ in program} | set(with_states if rhs else range(n)))
+        names: dict = {"concatenate": np.concatenate, "empty": np.empty, "drive": _drive}
+        lines = ["def run(models, driven, t, x):"]
+        for i in used:
+            names[f"D{i}"], names[f"S{i}"] = self.defaults[i], self.slices[i]
+            lines.append(f"    m{i} = models[{i}]; x{i} = x[S{i}]; u{i} = D{i}.copy()")
+        evaluated = set()
+        for k, (i, _, links, driven, evaluate) in enumerate(program):
+            for j, (ia, s, ib) in enumerate(links):
+                names[f"A{k}_{j}"], names[f"B{k}_{j}"] = ia, ib
+                lines.append(f"    u{i}[A{k}_{j}] = y{s}[B{k}_{j}]")
+            if driven:
+                lines.append(f"    drive(driven[{i}], x{i}, u{i})")
+            if evaluate is True:
+                lines.append(f"    y{i} = m{i}.outputs(t, x{i}, u{i})")
+            elif evaluate is not False:     # the outputs read from it (:meth:`_program`)
+                names[f"P{k}"] = evaluate
+                lines.append(f"    y{i} = m{i}.selected_outputs(t, x{i}, u{i}, P{k})")
+            if evaluate is not False:
+                evaluated.add(i)
+        if rhs:
+            parts = "".join(f"m{i}.derivatives(t, x{i}, u{i}), " for i in with_states)
+            lines.append(f"    return concatenate(({parts}))" if parts else "    return empty(0)")
+        else:
+            lines.append("    return [" + ", ".join(f"u{i}" for i in range(n)) + "], ["
+                         + ", ".join(f"y{i}" if i in evaluated else "None" for i in range(n))
+                         + "]")
+        exec(compile("\n".join(lines), "<monolithic program>", "exec"), names)
+        return names["run"]
 
     def _program(self, asm: Assembly, incoming, evaluations: list, tail: list[int]):
         """The program of ``evaluations`` ((model, mask of its inputs settled there), in
@@ -594,6 +613,13 @@ def _feedthrough(model) -> np.ndarray:
     for o, v in enumerate(model.output_specs):
         dep[o, [model.input_index(name) for name in declared[v.name]]] = True
     return dep
+
+
+def _drive(entries, x_i: np.ndarray, u: np.ndarray) -> None:
+    """The driven inputs ``entries`` ((input index, value or function of (x_i, u)), in
+    order: :meth:`Assembly.drive`) of one model into its inputs ``u``."""
+    for k, value in entries:
+        u[k] = value(x_i, u) if callable(value) else value
 
 
 def _needed(incoming, evaluations: list[int], targets: list[int]) -> list[int]:
