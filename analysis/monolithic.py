@@ -269,6 +269,22 @@ class Assembly:
         return np.concatenate([derivatives(i, t, x[sl], u)
                                for i, (sl, u) in enumerate(zip(self.slices, us))])
 
+    def frozen_rhs(self) -> Callable[[float, np.ndarray], np.ndarray]:
+        """:meth:`rhs` as a function of (t [s], x) that skips its check, on every call, that
+        the models, their order, the links and the driven inputs are still those its
+        evaluation program was made from: for a solver's run, in which none of them
+        changes (about 0.5 us less per call on the default scenario).  Its calls count in
+        ``rhs_calls``; with an algebraic loop (no lean program) it is :meth:`rhs`."""
+        lean = self._lean() if self.__dict__.get("_memo") is None else None
+        if lean is None:
+            return self.rhs
+        run, models, driven = lean.run_rhs, self.models, self.driven
+
+        def rhs(t, x):
+            self.rhs_calls += 1
+            return run(models, driven, t, x)
+        return rhs
+
     # -- the evaluation order ------------------------------------------------------------
     def _structure_key(self) -> tuple:
         return (tuple(map(id, self.models)), tuple(self.order), len(self.links),
@@ -776,8 +792,8 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
     options = {}
     if method in IMPLICIT_METHODS and jacobian == "assembly":
         options["jac"] = lambda t, y: asm.jacobian(y, t)
-    sol = solve_ivp(asm.rhs, (s.start_time, s.stop_time), x0, method=method, t_eval=t_eval,
-                    rtol=rtol, atol=atol, max_step=max_step, **options)
+    sol = solve_ivp(asm.frozen_rhs(), (s.start_time, s.stop_time), x0, method=method,
+                    t_eval=t_eval, rtol=rtol, atol=atol, max_step=max_step, **options)
     stops = [(f"{c}.{v} {op} {val:g}", index[c], asm.models[index[c]].output_index(v),
               COMPARISONS[op], val) for c, v, op, val in map(parse_condition, s.stop_when)]
     recorder = CsvRecorder(out_dir / "results.csv", [f"{c}.{v}" for c, v in signals], units)

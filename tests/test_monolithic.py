@@ -249,6 +249,25 @@ def test_the_inputs_returned_are_the_callers():
     assert np.array_equal(asm.rhs(0.1, x), d)
 
 
+def test_the_frozen_right_hand_side_is_the_right_hand_side():
+    """Assembly.frozen_rhs (the solver's, without the check per call): bitwise rhs, counted
+    in rhs_calls, on the default scenario and on the algebraic loop (where it is rhs)."""
+    asm = _default()
+    rng = np.random.default_rng(3)
+    fast = asm.frozen_rhs()
+    for t in (0.0, 0.15, 1.3):
+        x = asm.initial_state() + 1e-5 * rng.standard_normal(asm.n_states)
+        assert np.array_equal(fast(t, x), asm.rhs(t, x))
+    assert asm.rhs_calls == 6
+    loop = Assembly.from_scenario(Scenario.from_dict({
+        "simulation": {"stop_time": 1.0, "step": 0.1},
+        "components": {"a": {"fmu": "Adder", "parameters": {"offset": 1.0}},
+                       "b": {"fmu": "Adder", "parameters": {"offset": 2.0}}},
+        "connections": [{"from": "a.y", "to": "b.u"}, {"from": "b.y", "to": "a.u"}],
+    }, name="loop"))
+    assert loop.frozen_rhs() == loop.rhs
+
+
 def test_an_implicit_method_with_the_assemblys_jacobian_matches_the_exact_solution(tmp_path):
     run = simulate_monolithic(oscillator(), tmp_path, method="Radau", rtol=1e-9, atol=1e-11)
     assert run.completed
