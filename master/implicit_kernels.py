@@ -94,13 +94,17 @@ def lagrange(times, nodes, t_end):
 def push(times, nodes, scale, t, w):
     """Accept ``w`` at ``t``: the rows of ``nodes`` (and ``times``) shifted up by one, the
     last set to ``w`` (``t``); ``scale`` raised to |w| where that is larger."""
-    m = times.shape[0]
+    # element by element: an array assignment costs numba ~1.5 s more to compile
+    m, n = nodes.shape
     for i in range(m - 1):
         times[i] = times[i + 1]
-        nodes[i, :] = nodes[i + 1, :]
+        for k in range(n):
+            nodes[i, k] = nodes[i + 1, k]
     times[m - 1] = t
-    nodes[m - 1, :] = w
-    scale[:] = np.maximum(scale, np.abs(w))
+    for k in range(n):
+        nodes[m - 1, k] = w[k]
+        if not abs(w[k]) <= scale[k]:       # as np.maximum: a NaN propagates
+            scale[k] = abs(w[k])
 
 
 @kernel
@@ -125,10 +129,12 @@ def broyden(jacobian, sensitivity, inverse, has_inverse, dw, dr, df, divisor, ef
     denom = np.dot(v, dw)
     if not denom > 0:
         return 0
+    # outer products by broadcasting a column (np.outer costs numba 1.7 s to compile)
     u = dr - jacobian @ dw
-    jacobian += np.outer(u, v) / denom
+    jacobian += u.reshape((u.shape[0], 1)) * v / denom
     if effect:
-        sensitivity += np.outer((df - sensitivity @ dw) / denom, v)
+        g = (df - sensitivity @ dw) / denom
+        sensitivity += g.reshape((g.shape[0], 1)) * v
     if not has_inverse:
         return 1
     x = inverse @ u
@@ -136,7 +142,7 @@ def broyden(jacobian, sensitivity, inverse, has_inverse, dw, dr, df, divisor, ef
     s = denom + vx
     if not np.isfinite(s) or abs(s) <= SM_GUARD * (abs(denom) + abs(vx)):
         return 2
-    inverse -= np.outer(x, v @ inverse) / s
+    inverse -= x.reshape((x.shape[0], 1)) * (v @ inverse) / s
     return 1
 
 
