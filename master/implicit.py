@@ -182,12 +182,15 @@ class ImplicitInterface:
         self._jacobian_step = 0.0
         self.halvings = 0
         self._scale = np.zeros(self.n)
-        # the last accepted lagged inputs (rows, oldest first) and their times [s]; the
-        # first ``self._kept`` rows from the end are valid
+        # the last accepted lagged inputs and their times [s], a ring: the next accepted
+        # goes to row ``self._head``; ``self._kept`` rows are valid; ``self._rows[head][m]``
+        # the last m rows' positions, oldest first (the order the predictor sums them in)
         keep = max(2, predictor_order + 1)
         self._history_t = np.zeros(keep)
         self._history_w = np.zeros((keep, self.n))
-        self._kept = 0
+        self._head = self._kept = 0
+        self._rows = [[np.array([(head - m + i) % keep for i in range(m)], dtype=np.int64)
+                       for m in range(keep + 1)] for head in range(keep)]
         #: lagged inputs whose source output no iterate has changed in a finite-difference
         #: build (curvature, cant: functions of time alone); their columns are skipped
         self.exogenous = np.zeros(self.n, dtype=bool)
@@ -252,8 +255,12 @@ class ImplicitInterface:
             self._advance(t, h / 2, depth + 1)
             self._advance(t + h / 2, h / 2, depth + 1)
             return
-        kernels.push(self._history_t, self._history_w, self._scale, t + h, w)
-        self._kept = min(self._kept + 1, self._history_t.size)
+        head, keep = self._head, self._history_t.size
+        self._history_t[head] = t + h
+        self._history_w[head] = w
+        self._head = (head + 1) % keep
+        self._kept = min(self._kept + 1, keep)
+        np.maximum(self._scale, np.abs(w), out=self._scale)
 
     def _solve(self, states, t: float, h: float) -> tuple[bool, np.ndarray, np.ndarray]:
         """Newton on the lagged inputs at t + h; the components end at the last trial.  A
@@ -371,12 +378,12 @@ class ImplicitInterface:
         accepted values (Lagrange's form, any step sizes)."""
         if not self._kept:
             return self.exchange.values[self._src].copy()
-        times, nodes = self._history_t, self._history_w
+        times, nodes, rows = self._history_t, self._history_w, self._rows[self._head]
         if self.predictor_order == 1 and self._kept >= 2:
-            (t0, t1), (w0, w1) = times[-2:], nodes[-2:]
+            (t0, t1), (w0, w1) = times[rows[2]], nodes[rows[2]]
             return w1 + (w1 - w0) * (t_end - t1) / (t1 - t0)
         m = min(self.predictor_order + 1, self._kept)
-        return kernels.lagrange(times[-m:], nodes[-m:], t_end)
+        return kernels.lagrange(times, nodes, rows[m], t_end)
 
     def _tol(self, w: np.ndarray) -> np.ndarray:
         """The tolerances of the lagged inputs at ``w`` (the class docstring's rtol rule)."""

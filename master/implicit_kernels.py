@@ -54,7 +54,7 @@ def kernel(fn):
 @kernel
 def within(r, tol):
     """Every |r_i| <= tol_i (a NaN is not within)."""
-    return np.all(np.abs(r) <= tol)
+    return (np.abs(r) <= tol).all()
 
 
 @kernel
@@ -76,35 +76,21 @@ def residual(w, values, src, fsrc):
 
 
 @kernel
-def lagrange(times, nodes, t_end):
-    """The polynomial through the rows of ``nodes`` at ``times`` [s] evaluated at ``t_end``
-    [s] (Lagrange's form, any spacing)."""
+def lagrange(times, nodes, rows, t_end):
+    """The polynomial through the rows ``rows`` of ``nodes`` at their ``times`` [s]
+    evaluated at ``t_end`` [s] (Lagrange's form, any spacing; the terms summed in the order
+    of ``rows``)."""
     out = np.zeros(nodes.shape[1])
-    m = times.shape[0]
-    for i in range(m):
+    m = rows.shape[0]
+    for a in range(m):
+        i = rows[a]
         weight = 1.0
-        for j in range(m):
-            if j != i:
+        for b in range(m):
+            if b != a:
+                j = rows[b]
                 weight *= (t_end - times[j]) / (times[i] - times[j])
         out += weight * nodes[i]
     return out
-
-
-@kernel
-def push(times, nodes, scale, t, w):
-    """Accept ``w`` at ``t``: the rows of ``nodes`` (and ``times``) shifted up by one, the
-    last set to ``w`` (``t``); ``scale`` raised to |w| where that is larger."""
-    # element by element: an array assignment costs numba ~1.5 s more to compile
-    m, n = nodes.shape
-    for i in range(m - 1):
-        times[i] = times[i + 1]
-        for k in range(n):
-            nodes[i, k] = nodes[i + 1, k]
-    times[m - 1] = t
-    for k in range(n):
-        nodes[m - 1, k] = w[k]
-        if not abs(w[k]) <= scale[k]:       # as np.maximum: a NaN propagates
-            scale[k] = abs(w[k])
 
 
 @kernel
@@ -156,8 +142,8 @@ def effect_test(sensitivity, dw, r, f, fscale, fatol, tol, effect_rtol, rtol):
     df = sensitivity @ dw
     ftol = effect_rtol * np.maximum(np.abs(f), fscale) + fatol
     etol = tol * (effect_rtol / rtol)
-    if np.all(np.abs(df) <= ftol) and np.all(np.abs(dw) <= etol) and np.all(
-            np.abs(r + dw) <= etol):
+    if ((np.abs(df) <= ftol).all() and (np.abs(dw) <= etol).all()
+            and (np.abs(r + dw) <= etol).all()):
         return df, np.max(np.abs(df) / ftol) if df.shape[0] else 0.0
     return df, -1.0
 
@@ -165,4 +151,4 @@ def effect_test(sensitivity, dw, r, f, fscale, fatol, tol, effect_rtol, rtol):
 @kernel
 def any_moved(values, idx, fixed):
     """Whether some values[idx] differ from ``fixed``."""
-    return np.any(values[idx] != fixed)
+    return (values[idx] != fixed).any()
