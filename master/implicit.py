@@ -348,7 +348,7 @@ class ImplicitInterface:
         if converged:
             if not at_w:
                 r = self._trial(states, t, h, w)
-            self.predictor_errors.append(float(np.max(np.abs(w - predicted) / tol)))
+            self.predictor_errors.append(float(kernels.largest_ratio(w - predicted, tol)))
         return converged, w, r
 
     def _trial(self, states, t: float, h: float, w: np.ndarray,

@@ -70,6 +70,12 @@ def scaled_norm(r, tol):
 
 
 @kernel
+def largest_ratio(r, tol):
+    """The largest |r_i| / tol_i."""
+    return np.max(np.abs(r) / tol)
+
+
+@kernel
 def residual(w, values, src, fsrc):
     """The residual w - values[src] and the forward outputs values[fsrc] (new arrays)."""
     return w - values[src], values[fsrc]

@@ -439,6 +439,7 @@ def _kernel_cases(rng):
         "within": (r, tol),
         "tolerance": (w, np.abs(rng.normal(size=n)), 1e-6, np.full(n, 1e-9)),
         "scaled_norm": (r, tol),
+        "largest_ratio": (r, tol),
         "residual": (w, values, src, fsrc),
         "lagrange": (np.array([1e-3, 0.0, 5e-4]), rng.normal(size=(3, n)),
                      np.array([1, 2, 0]), 1.5e-3),
