@@ -9,12 +9,17 @@ reads, so that every chain of direct feedthrough settles (as the master's initia
 does) with the fewest evaluations (on the default scenario bogie, track, bogie); an
 evaluation at inputs not settled yet asks a model only for the settled outputs read from it
 (``Model.selected_outputs``: the bogie's speed and position for the track, without its
-contact, about 1.3 us against 7 us for every output); an algebraic
-loop falls back to as many rounds over the scenario's order as there are components.  The
-order is made once into fixed programs of evaluations and index copies (``_LeanPlan``), so
-that a right-hand side costs the models' calls and little else (the assembly's own work
-about 5 us on the default scenario).  The result is one state vector, one ``rhs(t, x)`` and
-the equilibrium ``x0``; its linearisation is ``railcosim.analysis.stability``.
+contact, 1.3 us against 7 us for every output); an algebraic loop falls back to as many
+rounds over the scenario's order as there are components.  The order is made once into
+fixed programs of evaluations and index copies (``_LeanPlan``), each run as one
+straight-line Python function, so that a right-hand side costs the models' calls and
+little else: on the default scenario 16.6 us, of which the models' calls 12.6 (bogie
+outputs 7.1, its speed and position 1.3, its derivatives from the same rates 0.5, track
+outputs 2.3 and derivatives 1.4) and the assembly's own work (input copies, links, the
+concatenation) 4; before issue 13's item 5 it was 25.9 us, the bogie's outputs twice and
+7.7 us of the assembly's (CPU, medians, ``benchmarks/monolithic_rtf.py``).  The result is
+one state vector, one ``rhs(t, x)`` and the equilibrium ``x0``; its linearisation is
+``railcosim.analysis.stability``.
 
 The reference run (:func:`simulate_monolithic`, ``railcosim run --monolithic``) solves it
 with DOP853 at rtol 1e-6, atol 1e-8 (until issue 13: rtol 1e-8, atol 1e-10, still
@@ -727,7 +732,15 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
     3): 0 to 0.3 s 7721 -> 4349 right-hand sides, real-time factor 1.02 -> 1.62; the whole
     3 s 101795 -> 49625, 0.78 -> 1.42 (about 42 us per right-hand side: the bogie's outputs
     twice, 2 x 7 us, the track's and the derivatives 4, the assembly's own work about 5,
-    scipy's DOP853 about 11, the recording 7).
+    scipy's DOP853 about 11, the recording 7).  Since issue 13's item 5 (the bogie's first
+    evaluation its speed and position alone, the programs as straight-line functions, the
+    solver's right-hand side without the per-call check; the same 49625 right-hand sides
+    and results, byte for byte) the 3 s take 1.40-1.48 s of CPU on a quiet machine against
+    1.93-2.04 s for 233cef1 (alternately, ``--stop 3 --repeat 3``): real-time factor
+    2.03-2.15 (1.84-1.88 with the other core busy), about 28 us per right-hand side: the
+    models' calls 12.6, the assembly's own work 4, scipy's DOP853 (its stages, step control
+    and dense output) about 8, the recording at the 6000 communication points (the
+    discrete states' inputs, the outputs of every other one) about 3.
 
     ``method = "Radau"``, ``"BDF"`` or ``"LSODA"`` are there for stiffer models (LSODA with
     ``max_step``: started at the scenario's equilibrium, it otherwise steps over the

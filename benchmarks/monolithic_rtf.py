@@ -23,6 +23,16 @@ the median of ``--repeat`` runs in this one process (CPU time, ``time.process_ti
 
 Only the public API is used, so that the same script measures an older checkout (run it
 with that checkout's interpreter, write ``--json``, then ``--compare`` the two files).
+
+Measured (``--stop 3 --repeat 3``, this checkout and 233cef1 alternately, CPU, 2 shared
+cores): 233cef1 (before issue 13's item 5 was finished) 1.89-2.16 s, real-time factor
+1.39-1.58, 38-43 us per right-hand side, the bogie's outputs 2.18 calls per right-hand
+side; now 1.40-1.48 s on a quiet machine, real-time factor 2.03-2.15 (1.60-1.80 s, 1.66-1.88
+with the other core busy), 28-30 us, the bogie's outputs 1.06 calls and its speed and
+position alone (``selected``) 1.12; the same 49625 right-hand sides (16542 per simulated
+s) and the same results.  The split of the 28 us (``analysis/monolithic.py``): the models'
+calls 12.6, the assembly's own work 4, scipy's DOP853 about 8, the recording about 3.  The
+timed run's split adds about 1 us per timed call (two ``process_time`` calls).
 """
 
 from __future__ import annotations
