@@ -737,10 +737,18 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
     solver's right-hand side without the per-call check; the same 49625 right-hand sides
     and results, byte for byte) the 3 s take 1.40-1.48 s of CPU on a quiet machine against
     1.93-2.04 s for 233cef1 (alternately, ``--stop 3 --repeat 3``): real-time factor
-    2.03-2.15 (1.84-1.88 with the other core busy), about 28 us per right-hand side: the
+    2.03-2.15 (1.66-1.88 with the other core busy), about 28 us per right-hand side: the
     models' calls 12.6, the assembly's own work 4, scipy's DOP853 (its stages, step control
     and dense output) about 8, the recording at the 6000 communication points (the
-    discrete states' inputs, the outputs of every other one) about 3.
+    discrete states' inputs, the outputs of every other one) about 3.  Fewer right-hand
+    sides would need other results: a fifth of the steps at rtol 1e-6 are set by the track's
+    rail velocities at atol 1e-8; atol 1e-7 on those ten states alone (a per-state atol given
+    to ``solve_ivp`` directly, not an option here) takes 39092 instead of 49625 over the 3 s
+    with the peak guiding force -6.6e-4 % from the 1e-8 solution (now -4.7e-5 %) and the
+    leading wheelset's guiding forces, lateral position and Y/Q means within 4.5e-4 of their
+    ranges (now 5.2e-5); over the 0.86 s of the table 12608
+    instead of 15881 (-6.8e-4 %, 2.0e-4) and, 4.6 mm, 21548 instead of 26147 (+7e-7 %,
+    2.9e-5).  atol 1e-7 on every state: 37370, +1.2e-3 %, 8.5e-4.
 
     ``method = "Radau"``, ``"BDF"`` or ``"LSODA"`` are there for stiffer models (LSODA with
     ``max_step``: started at the scenario's equilibrium, it otherwise steps over the
