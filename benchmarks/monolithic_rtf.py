@@ -12,10 +12,11 @@ the median of ``--repeat`` runs in this one process (CPU time, ``time.process_ti
 
 - the whole run's CPU time [s] and its real-time factor, simulated seconds per CPU second;
 - the right-hand sides per simulated second;
-- the CPU time per right-hand side [us] and, from one more run with the models' methods
-  timed, its split into the models' derivatives, their outputs (per model, with the calls
-  per right-hand side; the recording's calls counted in) and the rest: the assembly's own
-  work, the solver's and the recording's;
+- the CPU time per right-hand side [us], split into the time in ``scipy.integrate.solve_ivp``
+  (the right-hand sides and DOP853's own work) and after it (the recording), and, from one
+  more run with the models' methods timed, its split into the models' derivatives, their
+  outputs (per model, with the calls per right-hand side; the recording's calls counted
+  in) and the rest: the assembly's own work, the solver's and the recording's;
 - the set-up (``Assembly.from_scenario``, the models' instantiation) [s] and one
   finite-difference Jacobian (``Assembly.jacobian``, 2 right-hand sides per state) [s], on
   the default scenario and on ``scenarios/messouci_fig4.toml`` (the Messouci coach on two
@@ -114,6 +115,33 @@ class _Timed:
                 setattr(cls, name, value)
 
 
+class _SolveTimer:
+    """Times every ``scipy.integrate.solve_ivp`` call (CPU) while active: the module
+    attribute replaced, which ``simulate_monolithic`` imports when it runs; what a run
+    spends after it is the recording (the outputs at the communication points, the
+    discrete states, the file)."""
+
+    def __init__(self):
+        import scipy.integrate
+        self._module, self._original = scipy.integrate, scipy.integrate.solve_ivp
+        self.spent: list[float] = []
+
+    def __enter__(self):
+        original = self._original
+
+        def timed(*args, **kwargs):
+            t0 = time.process_time()
+            try:
+                return original(*args, **kwargs)
+            finally:
+                self.spent.append(time.process_time() - t0)
+        self._module.solve_ivp = timed
+        return self
+
+    def __exit__(self, *exc):
+        self._module.solve_ivp = self._original
+
+
 def _classes(scenario) -> list[type]:
     return [type(m) for m in Assembly.from_scenario(scenario).models]
 
@@ -130,12 +158,16 @@ def run_case(stop: float, repeat: int, options: dict | None = None) -> dict:
         def run():
             return simulate_monolithic(scenario(), Path(tmp) / "run", **options)
 
-        cpu, result = _cpu(run, repeat)
+        with _SolveTimer() as solves:
+            cpu, result = _cpu(run, repeat)
         # every right-hand side, those of the implicit methods' Jacobians included
         stats = result.algorithm_stats
         n_rhs = stats.get("rhs_total", stats["rhs_calls"])
         out.update(run_cpu=cpu, rtf=stop / cpu, rhs_calls=n_rhs, rhs_per_s=n_rhs / stop,
                    us_per_rhs=1e6 * cpu / n_rhs)
+        if len(solves.spent) == repeat:
+            solve = statistics.median(solves.spent)
+            out.update(us_solve=1e6 * solve / n_rhs, us_after_solve=1e6 * (cpu - solve) / n_rhs)
         timer = _Timed(_classes(scenario()))
         try:
             t0 = time.process_time()
@@ -166,7 +198,9 @@ ROWS = (
     ("real-time factor (CPU) [1]", lambda r: r["rtf"], "{:.4f}"),
     ("right-hand sides", lambda r: r["rhs_calls"], "{:d}"),
     ("right-hand sides per simulated s", lambda r: r["rhs_per_s"], "{:.0f}"),
-    ("CPU per right-hand side [us]", lambda r: r["us_per_rhs"], "{:.0f}"),
+    ("CPU per right-hand side [us]", lambda r: r["us_per_rhs"], "{:.1f}"),
+    ("  in solve_ivp (the rhs and DOP853) [us]", lambda r: r.get("us_solve"), "{:.1f}"),
+    ("  after it (the recording) [us]", lambda r: r.get("us_after_solve"), "{:.1f}"),
     ("  models' derivatives [us]", lambda r: r["us_derivatives"], "{:.0f}"),
     ("  models' outputs [us]", lambda r: r["us_outputs"], "{:.0f}"),
     ("  outputs calls per rhs", lambda r: r["outputs_calls_per_rhs"], "{:.2f}"),
@@ -183,7 +217,8 @@ def table(columns: list[tuple[str, dict]]) -> str:
     head = f"{'':46}" + "".join(f"{name:>12}" for name, _ in columns)
     lines = [head]
     for label, get, fmt in ROWS:
-        lines.append(f"{label:46}" + "".join(f"{fmt.format(get(r)):>12}" for _, r in columns))
+        lines.append(f"{label:46}" + "".join(
+            f"{'-' if get(r) is None else fmt.format(get(r)):>12}" for _, r in columns))
     labels = sorted({k for _, r in columns for k in r.get("per_model", {})})
     for label in labels:
         cells = [r.get("per_model", {}).get(label) for _, r in columns]
