@@ -46,10 +46,13 @@ conditions (what ``railcosim.master.simulate`` runs), and prints medians of:
 Measured (default scenario, 0.3 s, 1.68 trials per step, medians of 3 rounds, old and new
 run alternately): 77.9 us CPU per trial at 233cef1, 52.3 us with the implicit solve's
 vector work in compiled kernels and the Newton step through a kept inverse
-(``master/implicit_kernels.py``); master + FMI 40 -> 32 % of the steps' wall time.  Of the
-52 us, ``--breakdown`` puts ~13 us in ``Component.get`` (the FMUs evaluate their outputs at
-the first get after a doStep: model work the doStep clock does not see), ~14 us in the FMU
-state save/restore/free, ~5 us in the sets, the rest in the solve's Python.
+(``master/implicit_kernels.py``; 83-87 -> 53-55 us in loaded windows: the machine is
+shared, so compare only runs made side by side); master + FMI 37 -> 28 % of the steps' CPU
+time, 40 -> 32 % of their wall time.  Of the ~52 us, ``--breakdown`` puts ~14 us in
+``Component.get`` (the FMUs evaluate their outputs at the first get after a doStep: model
+work the doStep clock does not see), ~14 us in the FMU state save/restore/free, ~5 us in
+the sets, ~31 us (58 before) in the solve's Python and kernels (the wrappers' calibrated
+cost subtracted, so the parts add up to more than the unwrapped run).
 
 Only the public master API is used, so the same file measures an older commit (copy it into
 a worktree of that commit and run it with that worktree's environment).

@@ -70,9 +70,11 @@ the Jacobian that Broyden's update carries along by Sherman-Morrison (refined on
 J, recomputed from J at every build, every ``INVERSE_REFRESH`` updates and where the
 update is ill-conditioned) instead of an LU solve per iteration: master + FMI per trial
 77.9 -> 52.3 us CPU on the default scenario (``benchmarks/master_overhead.py --stop 0.3
---repeat 3``, medians of 3 rounds, old and new alternately), the trials and the peak
-guiding force of 0.6 s of the 2.1 mm and 4.6 mm cases unchanged (results.csv within 6e-10
-of each signal's largest value).
+--repeat 3``, medians of 3 rounds, old and new alternately; 83-87 -> 53-55 us in loaded
+windows), the solve's own share of it (``--breakdown``) 58 -> 31 us, the trials and the
+peak guiding force of 0.6 s of the 2.1 mm and 4.6 mm cases unchanged (results.csv within
+6e-10 of each signal's largest value).  Interpreted (``RAILCOSIM_NUMBA=0``) the kernels
+cost what the numpy code did (88-94 against 87-90 us per trial).
 
 ``ImplicitInterface`` is a ``railcosim.master.algorithms.CouplingAlgorithm`` (registered
 there as "implicit"); it reaches the FMUs through the ``Exchange`` alone.  A step it cannot
@@ -394,7 +396,7 @@ class ImplicitInterface:
         Jacobian where there is none, and every ``INVERSE_REFRESH`` rank-one updates, so
         that its drift stays bounded); np.linalg.LinAlgError where J is singular."""
         if self._inverse is None or self._inverse_updates >= INVERSE_REFRESH:
-            self._inverse = None
+            self._inverse = None           # stays None where inv raises (J singular)
             self._inverse = np.linalg.inv(self.jacobian)
             self._inverse_updates = 0
         return kernels.newton_step(self._inverse, self.jacobian, r)
