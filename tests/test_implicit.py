@@ -447,7 +447,9 @@ def _kernel_cases(rng):
         "broyden": (jac, sens, np.linalg.inv(jac), True, dw, rng.normal(size=n),
                     rng.normal(size=m), np.full(n, 1e-12), True),
         "effect_test": (sens, dw, 1e-4 * rng.normal(size=n), 1e4 * rng.normal(size=m),
-                        np.zeros(m), np.ones(m), np.full(n, 1e-2), 1e-4, 1e-6),
+                        np.zeros(m), np.ones(m), np.full(n, 1e-2), 1e-4, 1e-6,
+                        np.array([True, True, False, False, False]), np.array([0]),
+                        np.array([[1, 2, 3, 4]]), np.array([0, 2, 4, 6]).reshape(1, 4)),
         "any_moved": (values, src, values[src] + (np.arange(n) == 3)),
     }
 
@@ -536,3 +538,163 @@ def test_without_numba_the_kernels_are_the_plain_functions():
                          text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "plain"
+
+
+# -- a vehicle's contact linearised across the cut (docs/interfaces.md §2) ---------------------
+RAILS = ("rail_lateral", "rail_vertical", "rail_lateral_velocity", "rail_vertical_velocity")
+LINEARISATION = ([f"contact.{r}" for r in RAILS]
+                 + [f"contact.force_{f}_per_{r}" for r in RAILS for f in ("lateral", "vertical")])
+WHEEL_MASS, WHEEL_LOAD, HERTZ_C = 1500.0, 55e3, 9e10      # [kg], [N], [N/m^1.5]
+RAIL_K, RAIL_C = 65e6, 140e3                               # [N/m], [N.s/m]
+SUBSTEPS = 4                                               # RK4 steps per doStep
+
+
+def _rk4(f, y, h, n):
+    """``n`` RK4 steps of y' = f(s, y) over ``h``, s in [0, 1] the fraction of the step
+    (the inputs vary linearly with it)."""
+    dt, ds = h / n, 1.0 / n
+    for k in range(n):
+        s = k * ds
+        k1 = f(s, y)
+        k2 = f(s + ds / 2, y + dt / 2 * k1)
+        k3 = f(s + ds / 2, y + dt / 2 * k2)
+        k4 = f(s + ds, y + dt * k3)
+        y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return y
+
+
+class _Wheel(_Stub):
+    """A wheel of ``WHEEL_MASS`` pressed on its rail by ``WHEEL_LOAD`` through a Hertz
+    contact N = HERTZ_C d^1.5 (d = z_rail - z the penetration) and a contact damper D
+    (a creep force's kind: D (z_rail' - z')); inputs (vr 0-3) the rail's state R (the
+    vertical position and velocity used), varying linearly over the step; outputs the
+    force of the wheel on the rail (vr 4, 5: lateral 0, vertical -(N + D (z_rail' - z')))
+    and, as ``publish`` says ("none", "damping", "full"), the contact linearised in R
+    (vr 6-17: R*, then dF/dR: -D by the rail's velocity, -dN/dd by its position)."""
+
+    def __init__(self, publish: str, z0: float, damper: float):
+        super().__init__(18)
+        self.publish, self.damper = publish, damper
+        self.y, self.r0 = np.array([z0, 0.0]), None
+
+    def _up(self, y, z_rail, v_rail):
+        d = max(z_rail - y[0], 0.0)
+        return HERTZ_C * d ** 1.5 + self.damper * (v_rail - y[1]), 1.5 * HERTZ_C * d ** 0.5
+
+    def do_step(self, t, h):
+        r1 = self.values[0:4].copy()
+        r0 = r1 if self.r0 is None else self.r0
+
+        def rates(s, y):
+            r = r0 + s * (r1 - r0)
+            return np.array([y[1], (self._up(y, r[1], r[3])[0] - WHEEL_LOAD) / WHEEL_MASS])
+
+        self.y = _rk4(rates, self.y, h, SUBSTEPS)
+        self.r0 = r1
+
+    def refresh(self):
+        up, k = self._up(self.y, self.values[1], self.values[3])
+        self.values[4:6] = 0.0, -up
+        self.values[6:] = 0.0
+        if self.publish != "none":
+            self.values[6:10] = self.values[0:4]
+            self.values[10 + 2 * 3 + 1] = -self.damper   # d(force_vertical)/d(velocity)
+        if self.publish == "full":
+            self.values[10 + 2 * 1 + 1] = -k             # d(force_vertical)/d(position)
+
+    def state(self):
+        return self.y.copy(), self.r0
+
+    def restore(self, state):
+        self.y, self.r0 = state[0].copy(), state[1]
+
+
+class _Rail(_Stub):
+    """A rail of mass ``mass`` on a spring and damper to the ground; inputs (vr 0-13) the
+    wheel's forces and linearisation (varying linearly over the step), the vertical force
+    applied at the rail's own motion, F + dF/dR (R - R*); outputs (vr 14-17) its state R."""
+
+    def __init__(self, mass: float, z0: float):
+        super().__init__(18)
+        self.m, self.y, self.u0 = mass, np.array([z0, 0.0]), None
+
+    def do_step(self, t, h):
+        u1 = self.values[:14].copy()
+        u0 = u1 if self.u0 is None else self.u0
+
+        def rates(s, y):
+            u = u0 + s * (u1 - u0)
+            rail = np.array([0.0, y[0], 0.0, y[1]])
+            force = u[1] + u[7::2] @ (rail - u[2:6])     # the vertical force's derivatives
+            return np.array([y[1], (force - RAIL_K * y[0] - RAIL_C * y[1]) / self.m])
+
+        self.y = _rk4(rates, self.y, h, SUBSTEPS)
+        self.u0 = u1
+
+    def refresh(self):
+        self.values[14:] = 0.0, self.y[0], 0.0, self.y[1]
+
+    def state(self):
+        return self.y.copy(), self.u0
+
+    def restore(self, state):
+        self.y, self.u0 = state[0].copy(), state[1]
+
+
+def wheel_on_rail(publish: str, step: float, n_steps: int, rail_mass: float = 360.0,
+                  damper: float = 0.0, **solver):
+    """The wheel dropped 20 um into its rail (``rail_mass`` [kg], contact damper
+    ``damper`` [N.s/m]), implicit solve wheel first, ``publish`` the wheel's
+    linearisation; the wheel's heights [m] at the communication points and the solver."""
+    rail_static = -WHEEL_LOAD / RAIL_K
+    depth = (WHEEL_LOAD / HERTZ_C) ** (2 / 3)
+
+    def unit(n):
+        return "N/m" if "per" in n else ("m/s" if "velocity" in n else "m")
+
+    wheel_vars = ([(f"w.{r}", "input", unit(r)) for r in RAILS]
+                  + [("w.force_lateral", "output", "N"), ("w.force_vertical", "output", "N")]
+                  + [(f"w.{n}", "output", unit(n)) for n in LINEARISATION])
+    rail_vars = ([("w.force_lateral", "input", "N"), ("w.force_vertical", "input", "N")]
+                 + [(f"w.{n}", "input", unit(n)) for n in LINEARISATION]
+                 + [(f"w.{r}", "output", unit(r)) for r in RAILS])
+    connections = ([Connection("wheel", f"w.{n}", "rail", f"w.{n}")
+                    for n in ["force_lateral", "force_vertical"] + LINEARISATION]
+                   + [Connection("rail", f"w.{r}", "wheel", f"w.{r}") for r in RAILS])
+    system = System({"wheel": _Description(wheel_vars), "rail": _Description(rail_vars)},
+                    connections=connections)
+    wheel = _Wheel(publish, rail_static - depth - 20e-6, damper)
+    rail = _Rail(rail_mass, rail_static)
+    exchange = Exchange(system, {"wheel": wheel, "rail": rail})
+    exchange.read_all()
+    exchange.write_all()
+    solver = ImplicitInterface(exchange, ["wheel", "rail"], system, **solver)
+    heights = [wheel.y[0]]
+    for k in range(n_steps):
+        solver.step(k * step, step)
+        heights.append(wheel.y[0])
+    return np.array(heights), solver
+
+
+def test_a_one_sided_contact_linearisation_saves_trials_and_leaks_momentum():
+    """The wheel bouncing on its rail (the coupled Hertz mode near 2000 rad/s, about one
+    radian per 0.5 ms step: what the wheel-rail cut of the Y32 bogie and the elastic track
+    crosses).  The solve finds the linearised forces by their names; with the contact's
+    stiffness published ('full') the rail feels the Hertz spring at its own motion inside
+    the step and the solve needs fewer trials, but the wheel still sees the rail's chord:
+    action and reaction differ within the step by dF/dR (R - R*), and the wheel's motion,
+    against the same solve at a twentieth of the step, comes out more than twice as far
+    off (measured: 1.68 against 2.00 trials per step, 16 % against 4.5 % of the motion)."""
+    h, n = 5e-4, 200
+    fine, _ = wheel_on_rail("none", h / 20, 20 * n)
+    fine = fine[::20]
+    scale = np.max(np.abs(fine - fine[0]))
+    runs = {p: wheel_on_rail(p, h, n) for p in ("none", "full")}
+    for _, solver in runs.values():
+        assert solver.linearised_forces == [("wheel", "w.force_lateral"),
+                                            ("wheel", "w.force_vertical")]
+        assert solver.halvings == 0
+    error = {p: np.max(np.abs(z - fine)) / scale for p, (z, _) in runs.items()}
+    trials = {p: s.trials / n for p, (_, s) in runs.items()}
+    assert trials["full"] < 0.9 * trials["none"], trials
+    assert error["full"] > 2 * error["none"], error
