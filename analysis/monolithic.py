@@ -76,11 +76,6 @@ def components_with_role(scenario: Scenario, role: str) -> list[str]:
     return [c.name for c in scenario.components if model_class(c.fmu).role == role]
 
 
-#: the vehicle parameter that publishes its contact linearised in the rail's state
-#: (``docs/interfaces.md`` §2), off in an assembly
-LINEARISATION = "contact.linearisation"
-
-
 @dataclass
 class Assembly:
     """Models of a scenario joined into one ODE ``dx/dt = rhs(t, x)``.
@@ -112,16 +107,9 @@ class Assembly:
             params = {k: v for k, v in comp.parameters.items()
                       if k not in SOLVER_PARAMETER_NAMES}
             params.update(overrides.get(comp.name, {}))
-            cls_ = model_class(comp.fmu)
-            if (LINEARISATION not in params
-                    and any(p.name == LINEARISATION for p in cls_.parameter_specs())):
-                # the contact's linearisation serves a track across an FMU cut; here the
-                # coupling is exact (the rail the forces were computed at is the rail), so
-                # it would only cost four contact evaluations per output evaluation
-                params[LINEARISATION] = "none"
             names.append(comp.name)
             explicit[comp.name] = params
-            models.append(cls_(params))
+            models.append(model_class(comp.fmu)(params))
         slices, start = [], 0
         for m in models:
             slices.append(slice(start, start + m.n_states))

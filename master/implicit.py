@@ -91,10 +91,6 @@ from .errors import CosimError
 from .system import System
 
 
-#: the rail signals a vehicle's contact is linearised in (``docs/interfaces.md`` §2)
-LINEARISED_RAIL = ("rail_lateral", "rail_vertical", "rail_lateral_velocity",
-                   "rail_vertical_velocity")
-
 #: typical magnitudes by unit: the absolute tolerance of a lagged input is rtol times this
 TYPICAL = {"m": 1e-3, "m/s": 0.1, "rad": 1e-3, "rad/s": 0.1, "N": 1e4, "N.m": 1e4, "1/m": 1e-3}
 
@@ -174,7 +170,6 @@ class ImplicitInterface:
                                 for s, o in fwd])
         self._fscale = np.zeros(len(fwd))
         self._forward = np.zeros(len(fwd))     # their values at the last trial
-        self._linearised(fwd, lagged)
         #: d(forward outputs)/d(lagged inputs), by the same builds and rank-one updates
         self.effect_jacobian = np.zeros((len(fwd), self.n))
         #: per step accepted by the ``effect`` criterion: the largest change of a forward
@@ -406,37 +401,6 @@ class ImplicitInterface:
             self._inverse_updates = 0
         return kernels.newton_step(self._inverse, self.jacobian, r)
 
-    def _linearised(self, fwd, lagged) -> None:
-        """The forward forces that their target applies at its own motion through the
-        source's linearisation (``docs/interfaces.md`` §2: ``P.force_X`` with
-        ``P.contact.R`` and ``P.contact.force_X_per_R`` among the forward outputs of the
-        same source for the four rail signals R, each ``P.R`` a lagged input of that
-        source): their rows, the rows of their derivatives and the positions of the rail
-        signals among the lagged inputs, for the ``effect`` criterion; the linearisation's
-        own outputs are not judged (``_judged``)."""
-        row = {so: k for k, so in enumerate(fwd)}
-        lag = {(c.target, c.input): k for k, c in enumerate(lagged)}
-        forces, sens, lags = [], [], []
-        judged = np.ones(len(fwd), dtype=bool)
-        for (src, out), k in row.items():
-            prefix, _, force = out.rpartition(".")
-            if prefix.endswith(".contact") or prefix == "contact":
-                judged[k] = not any(out.startswith(f"{prefix}.{p}")
-                                    for p in ("rail_", "force_"))
-                continue
-            pairs = [(row.get((src, f"{prefix}.contact.{force}_per_{r}")),
-                      lag.get((src, f"{prefix}.{r}"))) for r in LINEARISED_RAIL]
-            if all(a is not None and b is not None for a, b in pairs):
-                forces.append(k)
-                sens.append([a for a, _ in pairs])
-                lags.append([b for _, b in pairs])
-        self._lin_force = np.array(forces, dtype=np.int64)
-        self._lin_sens = np.array(sens, dtype=np.int64).reshape(-1, len(LINEARISED_RAIL))
-        self._lin_lag = np.array(lags, dtype=np.int64).reshape(-1, len(LINEARISED_RAIL))
-        self._judged = judged
-        #: forward forces applied through the source's linearisation of its contact
-        self.linearised_forces = [fwd[k] for k in forces]
-
     def _effect_test(self, dw: np.ndarray, r: np.ndarray, f: np.ndarray,
                      tol: np.ndarray) -> tuple[np.ndarray, float]:
         """The ``effect`` criterion's tests of the correction ``dw`` after a trial with
@@ -445,9 +409,7 @@ class ImplicitInterface:
         TYPICAL, and dw and r + dw within tol * effect_rtol / rtol.  Returns df and, where
         all three hold, the largest |df| over its tolerance, else -1."""
         df, largest = kernels.effect_test(self.effect_jacobian, dw, r, f, self._fscale,
-                                          self._fatol, tol, self.effect_rtol, self.rtol,
-                                          self._judged, self._lin_force, self._lin_sens,
-                                          self._lin_lag)
+                                          self._fatol, tol, self.effect_rtol, self.rtol)
         return df, float(largest)
 
     def _rebuild(self, states, t, h, w, r, effect: bool):

@@ -139,32 +139,18 @@ def broyden(jacobian, sensitivity, inverse, has_inverse, dw, dr, df, divisor, ef
 
 
 @kernel
-def effect_test(sensitivity, dw, r, f, fscale, fatol, tol, effect_rtol, rtol, judged,
-                lin_force, lin_sens, lin_lag):
+def effect_test(sensitivity, dw, r, f, fscale, fatol, tol, effect_rtol, rtol):
     """The ``effect`` criterion's three tests of the Newton correction ``dw`` after a trial
-    with residual ``r`` and forward outputs ``f``: the forward outputs' change as their
-    targets apply them within effect_rtol max(|f|, fscale) + fatol, and dw and r + dw
-    within the lagged inputs' tolerances ``tol`` scaled by effect_rtol / rtol.
-
-    A forward output changes by df = G dw; one that its target applies through the
-    source's linearisation (the rows ``lin_force``: a force F applied as
-    F + sum_c S_c (r_c - r_c*), the S_c the forward outputs ``lin_sens`` (m, 4), the rail
-    states r_c those of the lagged inputs ``lin_lag`` (m, 4) and r* = their iterate) by
-    G dw + sum_c S_c r_c: F moves by G dw, r* by dw, the rail by r + dw.  Forward
-    outputs not ``judged`` (the linearisation's own) are not tested.  Returns df = G dw
-    and the largest applied change over its tolerance where all three pass, else -1."""
+    with residual ``r`` and forward outputs ``f``: the forward outputs' change df = G dw
+    within effect_rtol max(|f|, fscale) + fatol, and dw and r + dw within the lagged
+    inputs' tolerances ``tol`` scaled by effect_rtol / rtol.  Returns df and the largest
+    |df| / its tolerance where all three pass, else df and -1."""
     df = sensitivity @ dw
-    applied = np.where(judged, df, 0.0)
-    for i in range(lin_force.shape[0]):
-        extra = 0.0
-        for c in range(lin_sens.shape[1]):
-            extra += f[lin_sens[i, c]] * r[lin_lag[i, c]]
-        applied[lin_force[i]] += extra
     ftol = effect_rtol * np.maximum(np.abs(f), fscale) + fatol
     etol = tol * (effect_rtol / rtol)
-    if ((np.abs(applied) <= ftol).all() and (np.abs(dw) <= etol).all()
+    if ((np.abs(df) <= ftol).all() and (np.abs(dw) <= etol).all()
             and (np.abs(r + dw) <= etol).all()):
-        return df, np.max(np.abs(applied) / ftol) if df.shape[0] else 0.0
+        return df, np.max(np.abs(df) / ftol) if df.shape[0] else 0.0
     return df, -1.0
 
 

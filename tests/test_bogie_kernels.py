@@ -24,7 +24,6 @@ import numpy as np
 import pytest
 
 import bogie_kernel_cases as cases
-import contact_linearisation
 from railcosim.fmus.common import kernels
 from railcosim.fmus.common.contact import (HERTZ_TABLE, KALKER_TABLE, contact_data,
                                            point_contact_data)
@@ -97,20 +96,12 @@ def test_the_cases_have_their_reference():
     assert stored == set(cases.CASES)
 
 
-def _before_linearisation(name: str, outputs: np.ndarray) -> np.ndarray:
-    """The outputs that the implementation before the kernels had: all but the contact
-    linearisation's (added after it)."""
-    return outputs[..., contact_linearisation.plain_outputs(cases.build(name).output_specs)]
-
-
 def test_kernels_agree_with_the_implementation_before_them(reference, here):
     worst = {}
     for name in cases.CASES:
         for kind in ("derivatives", "outputs"):
             key = f"{name}/{kind}"
-            value = here[key] if kind == "derivatives" else _before_linearisation(name,
-                                                                                  here[key])
-            worst[key] = _disagreement(value, reference[key])
+            worst[key] = _disagreement(here[key], reference[key])
     bad = {k: v for k, v in worst.items() if max(v) > 1e-10}
     assert not bad, bad
 
@@ -128,20 +119,9 @@ def test_compiled_and_interpreted_agree(tmp_path, reference, here):
     subprocess.run([sys.executable, "-c", script], check=True, env=env, cwd=tmp_path)
     interpreted = np.load(out)
     assert all(np.isfinite(v).all() for v in here.values())   # NaN would compare as agreeing
-    worst, linearised = {}, {}
-    for key in here:
-        name, kind = key.rsplit("/", 1)
-        if kind == "derivatives":
-            worst[key] = _disagreement(here[key], interpreted[key])
-            continue
-        worst[key] = _disagreement(_before_linearisation(name, here[key]),
-                                   _before_linearisation(name, interpreted[key]))
-        linearised[key] = contact_linearisation.derivative_disagreement(
-            cases.build(name).output_specs, here[key], interpreted[key], 1e-12)
+    worst = {k: _disagreement(here[k], interpreted[k]) for k in here}
     bad = {k: v for k, v in worst.items() if max(v) > 1e-12}
     assert not bad, json.dumps({k: list(v) for k, v in bad.items()})
-    bad = {k: v for k, v in linearised.items() if v > 1.0}
-    assert not bad, json.dumps(bad)
     # the kernels did run compiled here (a dispatcher, not the plain function)
     from railcosim.fmus.bogie import kernels as bogie_kernels
     assert hasattr(bogie_kernels.bogie_rates, "signatures")
@@ -282,47 +262,3 @@ def test_a_saved_discrete_state_is_not_changed_by_later_steps():
         m.end_step(t + 0.02, x, u)                # and the restored state goes on alike
         m.set_discrete_state(state)
         np.testing.assert_array_equal(m.outputs(t + 0.02, x, u), then)
-
-
-@pytest.mark.parametrize("name", ["y32-curve-flange", "y32-table-curve", "coco-default"])
-def test_contact_linearisation_is_the_derivative_of_the_wheel_forces(reference, name):
-    """Every wheel's published linearisation (``kernels.contact_linearisation``: forward
-    differences of step h = ``LINEARISATION_STEPS``) against central differences of the
-    model's own force outputs at h / 10: they differ by the forward difference's
-    truncation, at most h/2 |F''| (F'' by the second central difference at h; the central
-    difference's own truncation is 100 times smaller) plus 1e-6 of the largest derivative
-    of its kind for round-off; the rail state it is taken at is the wheel's rail input."""
-    from railcosim.fmus.bogie.kernels import LINEARISATION_STEPS
-    model = cases.build(name)
-    t, x, u = (reference[f"{name}/{k}"] for k in ("t", "x", "u"))
-    y = model.outputs(float(t), x, u)
-    out = {v.name: k for k, v in enumerate(model.output_specs)}
-    inp = {v.name: k for k, v in enumerate(model.input_specs)}
-    rails = ("rail_lateral", "rail_vertical", "rail_lateral_velocity", "rail_vertical_velocity")
-    names = ("force_lateral", "force_vertical")
-
-    def forces_at(wheel, rail, du):
-        v = u.copy()
-        v[inp[f"{wheel}.{rail}"]] += du
-        yv = cases.build(name).outputs(float(t), x, v)
-        return np.array([yv[out[f"{wheel}.{f}"]] for f in names])
-
-    published, central, bound = [], [], []
-    for i in range(1, model.n_wheelsets + 1):
-        for side in ("left", "right"):
-            wheel = f"axle{i}.{side}"
-            f0 = np.array([y[out[f"{wheel}.{f}"]] for f in names])
-            for rail, h in zip(rails, LINEARISATION_STEPS):
-                assert y[out[f"{wheel}.contact.{rail}"]] == u[inp[f"{wheel}.{rail}"]]
-                g = h / 10
-                central.append((forces_at(wheel, rail, g) - forces_at(wheel, rail, -g))
-                               / (2 * g))
-                second = (forces_at(wheel, rail, h) - 2 * f0
-                          + forces_at(wheel, rail, -h)) / h**2
-                bound.append(0.5 * h * np.abs(second))
-                published.append([y[out[f"{wheel}.contact.{f}_per_{rail}"]] for f in names])
-    published, central, bound = (np.array(a).reshape(-1, 4, 2)
-                                 for a in (published, central, bound))
-    assert np.isfinite(published).all() and np.any(published[:, 1, 1] != 0.0)
-    scale = np.max(np.abs(central), axis=0)
-    assert np.all(np.abs(published - central) <= 1.05 * bound + 1e-6 * scale)

@@ -9,7 +9,6 @@ new process finds in it.
 
 from __future__ import annotations
 
-import importlib
 import json
 import os
 import shutil
@@ -46,7 +45,6 @@ def _python(code: str, *args, env=None, timeout=600) -> str:
 SWITCH = """
 import importlib, inspect, json, pkgutil, sys
 import railcosim.fmus as fmus
-
 from railcosim.fmus.common import kernels
 from railcosim.fmus.common.kernels import kernel
 
@@ -377,7 +375,6 @@ EVALUATE = """
 import importlib, json, sys
 import numpy as np
 from railcosim.master import build
-
 from railcosim.fmus.common import kernels
 
 variants, scales, out = json.loads(sys.argv[1]), json.loads(sys.argv[2]), sys.argv[3]
@@ -422,19 +419,12 @@ def _evaluate(tmp_path: Path, mode: str) -> tuple[dict, dict]:
         return info, {k: data[k] for k in data.files}
 
 
-def _model(name: str):
-    """A default instance of the product FMU ``name``'s model."""
-    spec = build.PRODUCT_FMUS[name]
-    return getattr(importlib.import_module("railcosim.fmus." + spec.module), spec.model_class)()
-
-
 def test_interpreted_and_compiled_models_agree_to_1e_12(tmp_path):
     """Every model of the build registry, defaults and variants (flange contact: every
     wheelset shifted 3 mm beyond the flange clearance), at the initial state, a perturbed
     state, perturbed inputs and both: outputs and derivatives of the interpreted and the
     compiled mode agree to 1e-12 relative to the larger of the two values (an exact zero
     against round-off: to 1e-12 of the largest entry of the vector)."""
-    import contact_linearisation      # tests/: not on the path of this module's subprocesses
     plain_info, plain = _evaluate(tmp_path, "interpreted")
     fast_info, fast = _evaluate(tmp_path, "compiled")
     assert plain_info["numba"] is False and fast_info["numba"] is True
@@ -446,15 +436,6 @@ def test_interpreted_and_compiled_models_agree_to_1e_12(tmp_path):
         a, b = plain[key], fast[key]
         assert a.shape == b.shape, key
         assert np.isfinite(a).all() and np.isfinite(b).all(), key
-        if key.endswith("/outputs"):
-            # a vehicle's contact linearisation: forward differences of the forces, whose
-            # agreement carries the forces' round-off over the step (contact_linearisation)
-            specs = _model(key.split("/")[0]).output_specs
-            ratio = contact_linearisation.derivative_disagreement(specs, a, b, 1e-12)
-            if ratio > 1.0:
-                bad.append(f"{key}: contact linearisation {ratio:.2f} x its tolerance")
-            keep = contact_linearisation.plain_outputs(specs)
-            a, b = a[keep], b[keep]
         scale = np.maximum(np.maximum(np.abs(a), np.abs(b)),
                            1e-12 * max(np.abs(a).max(initial=0.0), np.abs(b).max(initial=0.0)))
         err = np.abs(a - b) / np.where(scale > 0, scale, 1.0)

@@ -32,7 +32,7 @@ SPECS = {**build.PRODUCT_FMUS, **build.TEST_FMUS}
 #: size of the perturbation of an input, by its unit (well above rounding, small enough to
 #: keep a contact state: 0.1 mm on a rail)
 PERTURBATION = {"m": 1e-4, "m/s": 1e-2, "m/s2": 0.1, "rad": 1e-4, "rad/s": 1e-3, "1/m": 1e-4,
-                "N": 1e3, "N.m": 1e3, "1": 1e-2, "N/m": 1e7, "N.s/m": 1e4}
+                "N": 1e3, "N.m": 1e3, "1": 1e-2}
 #: an output "changes" when it moves by more than this share of its size (at least 1e-3 of
 #: its unit): a rounding residue of an exactly cancelling term stays far below (2e-16)
 RELATIVE_CHANGE = 1e-12
@@ -261,14 +261,6 @@ def _track_cases(name: str, rng):
         yield model, 0.3, x0, u
         if model.n_states:
             yield model, 0.3, _random_state(model, x0, rng), u
-            # the vehicle's contact linearisation connected (``docs/interfaces.md``): Hertz
-            # and creep sized derivatives, the rail state it was taken at near the rails'
-            lin = u.copy()
-            for v in model.input_specs:
-                if ".contact." in v.name:
-                    size = {"N/m": -5e8, "N.s/m": -2e5}.get(v.unit, 1e-4)
-                    lin[model.input_index(v.name)] = size * (1 + 0.1 * rng.standard_normal())
-            yield model, 0.3, _random_state(model, x0, rng), lin
 
 
 def _carbody_cases(name: str, rng):

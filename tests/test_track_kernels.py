@@ -67,12 +67,7 @@ def test_track_models_match_the_values_before_the_kernels(case, tmp_path):
     keys = {k.split(".", 1)[1] for k in stored.files if k.startswith(case + ".")}
     assert keys == set(new) and {"outputs", "irregularity", "design"} <= keys
     for key in sorted(keys):
-        value = new[key]
-        if key == "u":      # the contact linearisation's inputs came after the reference
-            n_old = stored[f"{case}.u"].shape[1]
-            assert not np.any(value[:, n_old:])
-            value = value[:, :n_old]
-        assert_close(value, stored[f"{case}.{key}"], 1e-10, f"{case}.{key}")
+        assert_close(new[key], stored[f"{case}.{key}"], 1e-10, f"{case}.{key}")
     # the cases do exercise what they name: a nonzero irregularity and design where given
     irregular = reference.CASES[case][1].get("irregularity.kind", "none") != "none"
     assert bool(np.any(new["irregularity"])) == irregular
@@ -161,12 +156,9 @@ for module, name in ((elastic, "elastic_derivatives"), (elastic, "elastic_output
     counted(module, name)
 params = {"irregularity.kind": "defect", "design.segments": "arc 50 radius=900"}
 track = elastic.ElasticTrackModel(dict(params, n_axles=4))
-x, lin = np.full(track.n_states, 1e-4), np.full(len(track.input_specs), 20.0)
-u = lin.copy()
-u[kernels.LIN_START:] = 0.0          # no contact linearisation connected
+x, u = np.full(track.n_states, 1e-4), np.full(len(track.input_specs), 20.0)
 result = {}
 for label, call in (("elastic.derivatives", lambda: track.derivatives(0.0, x, u)),
-                    ("elastic.derivatives linearised", lambda: track.derivatives(0.0, x, lin)),
                     ("elastic.outputs", lambda: track.outputs(0.0, x, u)),
                     ("rigid.outputs", lambda: rigid.RigidTrackModel(params).outputs(0.0, x, u))):
     counts.clear()
@@ -179,17 +171,13 @@ print(json.dumps(result))
 def test_one_kernel_call_and_one_irregularity_pass_per_model_call():
     """Interpreted, where the kernels' calls of one another can be counted: derivatives
     and outputs are one call of the kernels each, the outputs evaluate the irregularity in
-    one pass (the axles and +/- 5 mm around them) and the design once; with the
-    vehicle's contact linearisation connected the derivatives evaluate the irregularity at
-    the axles once more (the rail heads the linearisation is taken at include it)."""
+    one pass (the axles and +/- 5 mm around them) and the design once."""
     env = dict(os.environ, RAILCOSIM_NUMBA="0")
     r = subprocess.run([sys.executable, "-c", _COUNT_CALLS], env=env, check=True,
                        capture_output=True, text=True, timeout=300)
     counts = json.loads(r.stdout.strip().splitlines()[-1])
     assert counts["elastic.derivatives"] == {"elastic_derivatives": 1,
                                              "elastic_accelerations": 1}
-    assert counts["elastic.derivatives linearised"] == {
-        "elastic_derivatives": 1, "elastic_accelerations": 1, "irregularity_into": 1}
     assert counts["elastic.outputs"] == {"elastic_outputs": 1, "elastic_accelerations": 1,
                                          "track_outputs": 1, "irregularity_into": 1,
                                          "design_into": 1}

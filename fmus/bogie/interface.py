@@ -12,7 +12,7 @@ import numpy as np
 
 from ..common import carbody_bogie as cb
 from ..common.model import Variable
-from ..common.wheel_rail import SIDES, contact_linearisation_names, vehicle_inputs
+from ..common.wheel_rail import SIDES, vehicle_inputs
 from .kernels import RESULT_ROWS
 from .suspension import FRAME_DOF, WHEELSET_DOF
 
@@ -96,9 +96,6 @@ WHEELSET_OUTPUTS = (
 )
 
 
-LINEARISATION_OUTPUTS = contact_linearisation_names()
-
-
 class BogieInterface:
     """Layout of the bogie's input and output vectors for ``n_wheelsets`` wheelsets."""
 
@@ -132,9 +129,6 @@ class BogieInterface:
                                  f"Lateral acceleration of wheelset {i}"))
             outs += [Variable(f"axle{i}.{n}", u, d.format(i=i))
                      for n, u, d in AXLE_TRACTION_OUTPUTS]
-            for side in SIDES:
-                outs += [Variable(f"axle{i}.{side}.{n}", u, d.format(i=i, side=side))
-                         for n, u, d in LINEARISATION_OUTPUTS]
         # the frame's motion for the car body (``carbody_bogie.FRAME_MOTION``): positions,
         # then rates, in the order of the states (``_output_gather``)
         n_frame = len(FRAME_DOF)
@@ -183,7 +177,6 @@ class BogieInterface:
         q0 = mean0 + nwh
         v0, a0 = q0 + nq, q0 + 2 * nq
         t0 = q0 + 3 * nq
-        l0 = t0 + len(AXLE_TRACTION_OUTPUTS) * nw
         row = {f: fields + RESULT_ROWS.index(f) * nwh for f in RESULT_ROWS}
         row["y_over_q_mean"] = mean0
         ws = len(FRAME_DOF)
@@ -195,8 +188,6 @@ class BogieInterface:
             order += [q0 + first + d for d in range(len(WHEELSET_DOF))]
             order.append(a0 + first + 1)   # lateral acceleration of wheelset i
             order += [t0 + f * nw + i for f in range(len(AXLE_TRACTION_OUTPUTS))]
-            for w in (2 * i, 2 * i + 1):
-                order += [l0 + r * nwh + w for r in range(len(LINEARISATION_OUTPUTS))]
         order += [q0 + d for d in range(ws)] + [v0 + d for d in range(ws)]   # frame
         order += [a0 + 1, 2, 3, 4]   # frame lateral acceleration, derailment, max Y/Q, mu
         return np.array(order, dtype=np.int64)

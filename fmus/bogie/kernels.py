@@ -546,60 +546,7 @@ def traction_rows(x, n_q, spin_index, x_index, result, mu, r0, macro_creepage):
 
 
 #: Fields of the float output constants ``orr`` of :func:`bogie_outputs` [SI].
-OR_FIELDS = ("nadal", "unloaded", "r0", "macro_creepage", "mean_length", "linearisation")
-
-
-#: the rail inputs a wheel's forces are linearised in (rows 0-3 of ``RAIL_ROWS``) and the
-#: forward-difference step in each [m, m, m/s, m/s]: large enough that the round-off of the
-#: forces (1 ulp of 55 kN is 7e-12 N) stays below 1e-14 of the Hertz stiffness (1e9 N/m),
-#: so that the compiled and interpreted kernels agree to 1e-12 on it too; the truncation
-#: h/2 |F''| is 0.25 % of the tread's Hertz stiffness at 0.1 mm penetration (F ~ d^1.5)
-#: and nothing on the creep forces (linear in the rail's velocity until they saturate)
-LINEARISED_RAIL_ROWS = 4
-LINEARISATION_STEPS = (1e-6, 1e-6, 1e-4, 1e-4)
-
-
-#: ``contact.linearisation`` as the code in ``orr``: nothing, every rail row, the velocities
-LINEARISATION_CODES = {"none": 0.0, "full": 1.0, "damping": 2.0}
-
-
-@kernel
-def contact_linearisation(work, mi, mr, ci, cr, tables, code):
-    """The contact of every wheel linearised in its own rail's state, shape
-    (LINEARISED_RAIL_ROWS + 2 * LINEARISED_RAIL_ROWS, n_wheels): the rail's lateral and
-    vertical position [m] and velocities [m/s] the forces were computed at, then the
-    derivatives of the wheel's lateral force on its rail and of its vertical force (rail
-    force, ``RESULT_ROWS`` rail_force_*) by each of the four [N/m, N.s/m]: rows
-    4 + 2 c (lateral force) and 5 + 2 c (vertical force) for rail row c.  Forward
-    differences of :func:`contact_wheels` at the point :func:`bogie_rates` left in
-    ``work`` (a wheel's forces depend on its own rail only, so one call per rail row
-    gives every wheel's column).  ``code`` 2 (``LINEARISATION_CODES["damping"]``): by the
-    velocities alone, the derivatives by the positions zero (two calls)."""
-    _, _, scratch = model_layout(mi, mr, work)
-    wheels, rails, k_wheel, forces, spin_torque, diag, point = scratch
-    nwh = rails.shape[1]
-    n = LINEARISED_RAIL_ROWS
-    out = np.empty((3 * n, nwh))
-    f2 = np.empty((5, nwh))
-    s2 = np.empty(nwh)
-    d2 = np.empty((diag.shape[0], nwh))
-    for c in range(n):
-        h = LINEARISATION_STEPS[c]
-        if code == 2 and c < 2:
-            for w in range(nwh):
-                out[c, w] = rails[c, w]
-                out[n + 2 * c, w] = 0.0
-                out[n + 2 * c + 1, w] = 0.0
-            continue
-        for w in range(nwh):
-            out[c, w] = rails[c, w]
-            rails[c, w] += h
-        contact_wheels(wheels, rails, point[0], k_wheel, point[2], ci, cr, tables, f2, s2, d2)
-        for w in range(nwh):
-            rails[c, w] = out[c, w]
-            out[n + 2 * c, w] = -(f2[1, w] - forces[1, w]) / h
-            out[n + 2 * c + 1, w] = -(f2[2, w] - forces[2, w]) / h
-    return out
+OR_FIELDS = ("nadal", "unloaded", "r0", "macro_creepage", "mean_length")
 
 
 @kernel
@@ -643,14 +590,10 @@ def bogie_outputs(t, x, u, mi, mr, ci, cr, tables, work, oi, orr, mean_s, mean_a
     n_out = y.shape[0]
     traction = traction_rows(x, nq, oi[n_out:n_out + nwh], oi[n_out + nwh:n_out + nwh + nw],
                              result, mu, orr[2], orr[3])
-    if orr[5] != 0.0:
-        lin = contact_linearisation(work, mi, mr, ci, cr, tables, int(orr[5]))
-    else:
-        lin = np.zeros((3 * LINEARISED_RAIL_ROWS, nwh))
     # the source vector of the gather: head, result rows, means, q and v, accelerations,
-    # traction rows, the contact's linearisation
+    # traction rows
     n_rows = result.shape[0]
-    source = np.empty(5 + (n_rows + 1) * nwh + 3 * nq + traction.size + lin.size)
+    source = np.empty(5 + (n_rows + 1) * nwh + 3 * nq + traction.size)
     source[0] = speed
     source[1] = position
     source[2] = 1.0 if derailed else 0.0
@@ -673,10 +616,6 @@ def bogie_outputs(t, x, u, mi, mr, ci, cr, tables, work, oi, orr, mean_s, mean_a
     for r in range(traction.shape[0]):
         for i in range(nw):
             source[o] = traction[r, i]
-            o += 1
-    for r in range(lin.shape[0]):
-        for w in range(nwh):
-            source[o] = lin[r, w]
             o += 1
     for k in range(n_out):
         y[k] = source[oi[k]]

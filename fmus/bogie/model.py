@@ -62,10 +62,10 @@ from ..common.criteria import SlidingMean
 from ..common.model import Model, Parameter, ParameterError, StateGroup, Variable
 from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
-from .interface import LINEARISATION_OUTPUTS, RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
-from .kernels import (FRICTION_CODES, LINEARISATION_CODES, MI_FIELDS, MR_FIELDS, OR_FIELDS,
-                      RESULT_ROWS, Y_OVER_Q_ROW, bogie_derivatives, bogie_outputs, bogie_rates,
-                      bogie_y_over_q, friction, model_layout, motion, pack, work_size)
+from .interface import RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
+from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, OR_FIELDS, RESULT_ROWS,
+                      Y_OVER_Q_ROW, bogie_derivatives, bogie_outputs, bogie_rates, bogie_y_over_q,
+                      friction, model_layout, motion, pack, work_size)
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
 from .suspension import FRAME_DOF, WHEELSET_DOF, primary_matrices
 
@@ -184,8 +184,7 @@ class BogieModel(Model):
         self._oi = pack(io.output_gather, self._ispin, self._ws_x, dtype=np.int64)
         orr = {"nadal": self.contact.nadal, "unloaded": self.contact.unloaded,
                "r0": self.contact.r0, "macro_creepage": p["slip.macro_creepage"],
-               "mean_length": self._y_over_q_mean.length,
-               "linearisation": LINEARISATION_CODES[p["contact.linearisation"]]}
+               "mean_length": self._y_over_q_mean.length}
         self._or = pack([orr[k] for k in OR_FIELDS])
         self._result = np.zeros((len(RESULT_ROWS), 2 * nw))   # the diagnostics, per wheel
         # the outputs ``selected_outputs`` takes from ``kernels.motion`` alone: output
@@ -317,12 +316,6 @@ class BogieModel(Model):
                 }
                 for name, *_ in WHEEL_OUTPUTS:
                     deps[f"axle{i}.{side}.{name}"] = per_output.get(name, wheel)
-                # the contact's linearisation: the rail state it is taken at passes the
-                # input through; the derivatives see what the forces see
-                for name, *_ in LINEARISATION_OUTPUTS:
-                    point = name.split(".", 1)[1]
-                    deps[f"axle{i}.{side}.{name}"] = ((rail[point],) if point in rail
-                                                      else wheel)
             every_wheel += axle
             deps[f"axle{i}.wheelset.lateral_acceleration"] = (*axle, cant)
             deps[f"axle{i}.tractive_force"] = tuple(axle)

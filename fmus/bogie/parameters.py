@@ -216,15 +216,6 @@ def bogie_parameters(n_wheelsets: int, positions: tuple[float, ...]) -> tuple[Pa
                   "normal, scaled by the saturation of the creep forces, to the wheelset's "
                   "yaw (its part about the axle, sin d, left out); with the Kalker laws only "
                   "(eq 18 and Polach have no spin). False: no spin moment, as in Mazilu 2009"),
-        Parameter("contact.linearisation", "full", "1",
-                  "Publish every wheel's contact linearised in its own rail's state (outputs "
-                  "axleN.SIDE.contact.*: the rail state the forces were computed at and the "
-                  "forces' derivatives by it) for a track that applies the forces at its own "
-                  "rail motion (docs/interfaces.md): 'full' (by the rail's positions and "
-                  "velocities: the contact's stiffness and damping, four more contact "
-                  "evaluations per output evaluation), 'damping' (by its velocities alone: "
-                  "two) or 'none' (all read zero: such a track applies the forces as they are)",
-                  choices=("full", "damping", "none")),
         # creep laws
         Parameter("contact.creepage_coefficient", 0.0, "1",
                   "Creepage coefficient kappa of 'mazilu-eq18' (Mazilu 2009 eq 18, T = kappa v N "

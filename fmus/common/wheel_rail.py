@@ -49,38 +49,6 @@ def wheel_force_inputs() -> tuple[Variable, ...]:
     return tuple(out)
 
 
-#: the rail state a wheel's contact is linearised in (``contact_linearisation_inputs``)
-LINEARISED_RAIL = (("rail_lateral", "m"), ("rail_vertical", "m"),
-                   ("rail_lateral_velocity", "m/s"), ("rail_vertical_velocity", "m/s"))
-LINEARISED_FORCES = ("force_lateral", "force_vertical")
-
-
-def contact_linearisation_names() -> tuple[tuple[str, str, str], ...]:
-    """Per wheel (suffix after ``axleN.SIDE.``): name, unit and description (with ``{i}``
-    and ``{side}`` to fill) of the contact's linearisation in its own rail's state: the
-    rail state the wheel's forces were computed at (4), then the derivative of each force
-    on the rail by each of the four (8: for rail row c, lateral then vertical force)."""
-    out = [(f"contact.{n}", u, f"{n.replace('_', ' ').capitalize()} of the {{side}} rail "
-                               f"under axle {{i}} that the wheel's forces were computed at")
-           for n, u in LINEARISED_RAIL]
-    for n, u in LINEARISED_RAIL:
-        for f in LINEARISED_FORCES:
-            out.append((f"contact.{f}_per_{n}", "N/m" if u == "m" else "N.s/m",
-                        f"Derivative of the {f.replace('_', ' ')} of the {{side}} wheel of "
-                        f"axle {{i}} on its rail by the rail's "
-                        f"{n.replace('rail_', '').replace('_', ' ')}"))
-    return tuple(out)
-
-
-def contact_linearisation_inputs() -> tuple[Variable, ...]:
-    out = []
-    for i in range(1, MAX_AXLES + 1):
-        for side in SIDES:
-            out += [Variable(f"axle{i}.{side}.{n}", u, d.format(i=i, side=side))
-                    for n, u, d in contact_linearisation_names()]
-    return tuple(out)
-
-
 RAIL_OUTPUTS = (
     ("rail_lateral", "m", "lateral position of the {side} rail head under axle {i}, "
                           "irregularity included (+y: left)"),

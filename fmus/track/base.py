@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..common.model import Model
-from ..common.wheel_rail import (MAX_AXLES, axle_parameters, contact_linearisation_inputs,
-                                 track_outputs, vehicle_inputs, wheel_force_inputs)
+from ..common.wheel_rail import (MAX_AXLES, axle_parameters, track_outputs, vehicle_inputs,
+                                 wheel_force_inputs)
 from . import kernels
 from .design import design_parameters
 from .design import from_parameters as design_from_parameters
@@ -58,8 +58,7 @@ class TrackModel(Model):
         self.design = design_from_parameters(self.p)
         #: the geometry arguments of ``kernels.track_outputs``: offsets, irregularity, design
         self.geometry = (self.offsets, *self.irregularity.kernel_data, self.design.pieces)
-        self.input_specs = (vehicle_inputs() + wheel_force_inputs()
-                            + contact_linearisation_inputs())
+        self.input_specs = vehicle_inputs() + wheel_force_inputs()
         self.output_specs = track_outputs()
 
     def wheel_forces(self, u: np.ndarray) -> np.ndarray:

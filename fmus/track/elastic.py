@@ -32,7 +32,7 @@ import numpy as np
 
 from ..common.kernels import kernel
 from ..common.model import Parameter, StateGroup, Variable
-from ..common.wheel_rail import MAX_AXLES, SIDES, contact_linearisation_names
+from ..common.wheel_rail import MAX_AXLES, SIDES
 from .base import TrackModel
 from .kernels import elastic_derivatives, elastic_outputs
 
@@ -118,9 +118,7 @@ class ElasticTrackModel(TrackModel):
         for i in range(1, MAX_AXLES + 1):
             for side in SIDES:
                 name = f"axle{i}.{side}.rail_lateral_acceleration"
-                deps[name] = deps[name] + (f"axle{i}.{side}.force_lateral",) + tuple(
-                    f"axle{i}.{side}.{n}" for n, *_ in contact_linearisation_names()
-                    if n.startswith(("contact.rail_", "contact.force_lateral_per_")))
+                deps[name] = deps[name] + (f"axle{i}.{side}.force_lateral",)
         return deps
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -152,13 +150,13 @@ class ElasticTrackModel(TrackModel):
         """(kernel, arguments) with dx/dt = kernel(*arguments, x, u): :func:`elastic_rates`
         and the track's constants, for a compiled integrator that evaluates the track inside
         its own loop (the derivatives do not depend on time t)."""
-        return elastic_rates, self._equations + tuple(self.geometry[:5])
+        return elastic_rates, self._equations
 
     def derivatives(self, t, x, u):
         """The rates, then q'' = M^-1 (f - C q' - K q) under every axle: one call of the
         compiled ``kernels.elastic_derivatives``."""
         return elastic_derivatives(np.asarray(x, dtype=float), np.asarray(u, dtype=float),
-                                   *self._equations, *self.geometry[:5])
+                                   *self._equations)
 
     def outputs(self, t, x, u):
         """Rail heads (lateral: the rails; vertical: the sleeper's z +/- e roll, left +),
@@ -170,9 +168,7 @@ class ElasticTrackModel(TrackModel):
 
 
 @kernel
-def elastic_rates(stiffness, damping, inv_mass, preload, e, offsets, kind, par, lines, table,
-                  x, u):
+def elastic_rates(stiffness, damping, inv_mass, preload, e, x, u):
     """``kernels.elastic_derivatives`` in the form ``kernel(*arguments, x, u)`` of the models'
     ``derivatives_kernel`` (arguments: ``ElasticTrackModel._equations``)."""
-    return elastic_derivatives(x, u, stiffness, damping, inv_mass, preload, e, offsets, kind,
-                               par, lines, table)
+    return elastic_derivatives(x, u, stiffness, damping, inv_mass, preload, e)

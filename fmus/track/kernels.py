@@ -190,66 +190,22 @@ def track_outputs(u, offsets, kind, par, lines, table, pieces, rail, roll, roll_
     return y.reshape(-1)
 
 
-#: first input of the contact linearisation (``wheel_rail.contact_linearisation_inputs``),
-#: and inputs per wheel
-LIN_START = 2 + 4 * MAX_AXLES
-LIN_PER_WHEEL = 12
-
-
 @kernel
-def elastic_accelerations(x, u, stiffness, damping, inv_mass, preload, e, offsets, kind, par,
-                          lines, table):
+def elastic_accelerations(x, u, stiffness, damping, inv_mass, preload, e):
     """q'' = M^-1 (f - C q' - K q) under every axle (Mazilu 2009, eqs 12-15), shape
     (n_axles, 5) [m/s2, rad/s2]; ``x`` = all deflections q, then all rates q' (5 per axle),
     f = [F_yL, F_yR, 0, F_zL + F_zR, e (F_zL - F_zR)] + preload from the wheel forces in
-    ``u[2:]`` (per axle: left lateral, left vertical, right lateral, right vertical) [N],
-    each force taken at the rail's own motion through the vehicle's linearisation of its
-    contact: F + sum_c dF/dr_c (r_c - r_c*), r the rail head's lateral and vertical position
-    and velocity (irregularity included), r* those the vehicle computed F at."""
+    ``u[2:]`` (per axle: left lateral, left vertical, right lateral, right vertical) [N]."""
     n = x.shape[0] // 10
     acc = np.empty((n, 5))
     f = np.empty(5)
-    linearised = False
-    for i in range(n):
-        for side in range(2):
-            b = LIN_START + LIN_PER_WHEEL * (2 * i + side)
-            for k in range(4, LIN_PER_WHEEL):
-                if u[b + k] != 0.0:
-                    linearised = True
-    # the irregularity at the axles (lateral, vertical, their slopes), for the rail heads
-    # the linearisation is taken at; none without it
-    irr = np.zeros((4, n if linearised else 0))
-    if linearised:
-        irregularity_into(kind, par, lines, table, u[1] + offsets, irr)
-    speed = u[0]
     for i in range(n):
         w = 2 + 4 * i
-        lat_l, vert_l, lat_r, vert_r = u[w], u[w + 1], u[w + 2], u[w + 3]
-        if linearised:
-            # the rail head's state as the vehicle's inputs have it (elastic motion plus
-            # the irregularity: the rail outputs of ``track_outputs``) less the state the
-            # vehicle computed its forces at, times the forces' derivatives by it
-            q, qd = 5 * i, 5 * (n + i)
-            for side in range(2):
-                sign = 1.0 - 2.0 * side
-                b = LIN_START + LIN_PER_WHEEL * (2 * i + side)
-                d0 = x[q + side] + irr[0, i] - u[b]
-                d1 = x[q + 3] + e * x[q + 4] * sign + irr[1, i] - u[b + 1]
-                d2 = x[qd + side] + speed * irr[2, i] - u[b + 2]
-                d3 = x[qd + 3] + e * x[qd + 4] * sign + speed * irr[3, i] - u[b + 3]
-                d_lat = (u[b + 4] * d0 + u[b + 6] * d1 + u[b + 8] * d2 + u[b + 10] * d3)
-                d_vert = (u[b + 5] * d0 + u[b + 7] * d1 + u[b + 9] * d2 + u[b + 11] * d3)
-                if side == 0:
-                    lat_l += d_lat
-                    vert_l += d_vert
-                else:
-                    lat_r += d_lat
-                    vert_r += d_vert
-        f[0] = lat_l
-        f[1] = lat_r
+        f[0] = u[w]
+        f[1] = u[w + 2]
         f[2] = 0.0
-        f[3] = vert_l + vert_r
-        f[4] = e * (vert_l - vert_r)
+        f[3] = u[w + 1] + u[w + 3]
+        f[4] = e * (u[w + 1] - u[w + 3])
         for r in range(5):
             kq, cqd = 0.0, 0.0
             for c in range(5):
@@ -260,14 +216,13 @@ def elastic_accelerations(x, u, stiffness, damping, inv_mass, preload, e, offset
 
 
 @kernel
-def elastic_derivatives(x, u, stiffness, damping, inv_mass, preload, e, offsets, kind, par,
-                        lines, table):
+def elastic_derivatives(x, u, stiffness, damping, inv_mass, preload, e):
     """State derivative of the elastic track: the rates, then ``elastic_accelerations``."""
     half = x.shape[0] // 2
     dx = np.empty(x.shape[0])
     dx[:half] = x[half:]
-    dx[half:] = elastic_accelerations(x, u, stiffness, damping, inv_mass, preload, e, offsets,
-                                      kind, par, lines, table).reshape(-1)
+    dx[half:] = elastic_accelerations(x, u, stiffness, damping, inv_mass, preload,
+                                      e).reshape(-1)
     return dx
 
 
@@ -278,8 +233,7 @@ def elastic_outputs(x, u, stiffness, damping, inv_mass, preload, e, offsets, kin
     sleeper's z +/- e roll (vertical, left +), their velocities and the rails' lateral
     accelerations, then ``track_outputs``."""
     n = x.shape[0] // 10
-    acc = elastic_accelerations(x, u, stiffness, damping, inv_mass, preload, e, offsets, kind,
-                                par, lines, table)
+    acc = elastic_accelerations(x, u, stiffness, damping, inv_mass, preload, e)
     rail = np.empty((n, 2, 5))
     roll = np.empty(n)
     roll_rate = np.empty(n)

@@ -96,8 +96,7 @@ def samples(model, seed: int):
     u = np.zeros((N_SAMPLES, n_u))
     u[:, 0] = rng.uniform(5.0, 70.0, N_SAMPLES)                     # speed [m/s]
     u[:, 1] = POSITIONS
-    forces = u[:, 2:2 + 4 * 6].reshape(N_SAMPLES, -1, 2, 2)      # 6 axle slots; the
-    # contact linearisation inputs after them stay zero (added after the reference)
+    forces = u[:, 2:].reshape(N_SAMPLES, -1, 2, 2)
     forces[..., 0] = rng.normal(0.0, 8e3, forces.shape[:-1])        # lateral [N]
     forces[..., 1] = -rng.uniform(40e3, 70e3, forces.shape[:-1])    # vertical [N]
     return x, u
