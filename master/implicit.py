@@ -43,7 +43,11 @@ need one Newton step; a looser effect_rtol does not change that (1e-2: 1.9-2.0 t
 step on the tread), since every linearly implicit step leaves its states inconsistent by
 the accepted error, which excites that vibration and makes the next prediction miss by
 about twice the tolerance, whatever it is, and the accuracy goes (peak +0.44 % at 1e-2,
-+3.3 % at 3e-2 on the 4.6 mm case).
++3.3 % at 3e-2 on the 4.6 mm case).  The bogie publishing its contact linearised in the
+rail's state and the track applying the forces at its own rail motion (commit 5080c54,
+reverted) takes 1.70 / 2.10 trials a step, but breaks action and reaction within the step
+and doubles the lateral drift from the monolithic over 3 s of flange contact
+(``docs/coupling.md``).
 
 The ``effect`` criterion (after the interface-Jacobian co-simulation of Sadjina et al.
 2017: a step corrected through the coupling Jacobian instead of being stepped again).  The

@@ -410,6 +410,38 @@ CRITERION = (
     "1.9-2.0 trials per step on the tread, 2.7 in flange contact, peak guiding force +0.44 %).")
 
 
+#: issue 13's contact linearised across the cut, measured by benchmarks/trials.py on commit
+#: 5080c54 (reverted by the commit after it; not by this study)
+LINEARISATION = (
+    "**The contact linearised across the cut (issue 13, item 3: measured, not adopted).** "
+    "Commit 5080c54 has the bogie publish, per wheel, its contact linearised in its own rail's "
+    "state (the rail state R* its forces were computed at and dF/dR by the rail's lateral and "
+    "vertical position and velocity: the Hertz stiffness, 1.5e9 N/m on the tread, and the "
+    "creep damping, 1.7e5 N.s/m laterally) and the elastic track apply every force at its own "
+    "rail motion, F + dF/dR (R - R*); the effect criterion judges such a force as the track "
+    "applies it. Trials per step (`python benchmarks/trials.py`, checked out at 5080c54, "
+    "`contact.linearisation` = none / damping / full): 1.954 / 1.937 / 1.699 on 0.6 s of the "
+    "2.1 mm case, 2.529 / 2.527 / 2.103 on the 4.6 mm one, 3.201 / 3.142 / 2.344 over its 3 s "
+    "(Jacobian builds 93 / 95 / 2, CPU 5.1 / 6.3 / 4.2 s); the stiffness is what saves the "
+    "trials. The peak guiding force stays within 0.2 % of the monolithic one in all, but the "
+    "converged coupling is less accurate: the wheel still sees its rail's chord over the step "
+    "while the rail feels the contact's spring at its own motion, so action and reaction "
+    "differ within the step by dF/dR (R - R*). Over the 3 s of the 4.6 mm case the RMS "
+    "difference of the leading wheelset's lateral displacement to the monolithic reference "
+    "goes from 1.79e-4 to 3.70e-4 m and that of its guiding force from 3164 to 4057 N (the "
+    "residual criterion gives the same 3.70e-4 m: it is the coupling, not the acceptance); a "
+    "wheel on its rail through the Hertz contact (tests/test_implicit.py at 5080c54) ends "
+    "3.6 times as far from the solve at a twentieth of the step (16 % against 4.5 % of its "
+    "motion at 0.5 ms, 2.8 % against 0.88 % at 0.25 ms). The damping alone changes the trials "
+    "by less than 1 % (it improves the 2.1 mm case's RMS guiding-force difference, 65 -> 21 N, "
+    "but not the toy wheel's: 1.4 % -> 4.8 % on a 60 kg rail with a 1.7e5 N.s/m contact "
+    "damper). Reverted, with the 48 more outputs, 144 more inputs and their traffic on every "
+    "trial: a coupling that cuts trials by breaking action and reaction is not the default of "
+    "a reference component set. What would keep both: the reaction of the correction applied "
+    "to the wheel as well (the bogie would need the rail's motion within the step, which "
+    "Gauss-Seidel does not give it), or impulse-preserving force exchange.")
+
+
 def outcome(r: dict) -> str:
     if r["stable"]:
         return "stable"
@@ -523,7 +555,7 @@ def write_report(data: dict, plots: list[str]) -> None:
                         f"{r['timed_cpu_s']:.2f} s" for r in timed) + ". "
             "The seed 001 scenarios use it; `tests/test_coupling.py` checks it on a short run.",
             ""]
-    lines += reading(data) + [CRITERION, ""]
+    lines += reading(data) + [CRITERION, "", LINEARISATION, ""]
     lines += [f"![{p}](coupling/{p})" for p in plots] + [""]
     DOC.write_text("\n".join(lines))
 
