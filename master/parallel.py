@@ -20,6 +20,11 @@ from typing import Any, Callable, Hashable, Mapping
 from .errors import ScenarioError
 
 
+#: how long to try to reach a scheduler given by address before the run stops with a clear
+#: error (a Dask duration)
+CONNECT_TIMEOUT = "10s"
+
+
 def _client(scheduler: str | None, workers: int | None):
     try:
         from dask.distributed import Client, LocalCluster
@@ -29,7 +34,7 @@ def _client(scheduler: str | None, workers: int | None):
         logging.getLogger(name).setLevel(logging.ERROR)   # no worker start/stop chatter
     if scheduler:
         try:
-            return Client(scheduler, timeout="10s"), None
+            return Client(scheduler, timeout=CONNECT_TIMEOUT), None
         except (OSError, TimeoutError) as exc:
             raise ScenarioError(f"scheduler '{scheduler}': cannot connect ({exc})") from None
     if workers is not None and workers < 1:

@@ -1,5 +1,6 @@
 """railcosim.master.parallel: results keyed by job, independent of the number of workers."""
 
+from railcosim.master import parallel
 from railcosim.master.errors import ScenarioError
 from railcosim.master.parallel import run_parallel
 
@@ -42,7 +43,9 @@ def test_an_existing_cluster_by_address():
     assert out == {"a": 16}
 
 
-def test_unreachable_scheduler_is_a_clear_error():
+def test_unreachable_scheduler_is_a_clear_error(monkeypatch):
+    # the same error path as the 10 s default, waited for 1 s
+    monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", "1s")
     with pytest.raises(ScenarioError, match="scheduler 'tcp://127.0.0.1:9': cannot connect"):
         run_parallel(_square_and_fail, {"a": {"x": 1}}, scheduler="tcp://127.0.0.1:9",
                      progress=False)
