@@ -437,9 +437,11 @@ LINEARISATION = (
     "but not the toy wheel's: 1.4 % -> 4.8 % on a 60 kg rail with a 1.7e5 N.s/m contact "
     "damper). Reverted, with the 48 more outputs, 144 more inputs and their traffic on every "
     "trial: a coupling that cuts trials by breaking action and reaction is not the default of "
-    "a reference component set. What would keep both: the reaction of the correction applied "
-    "to the wheel as well (the bogie would need the rail's motion within the step, which "
-    "Gauss-Seidel does not give it), or impulse-preserving force exchange.")
+    "a reference component set. The correction's impulse over the step returned to the wheel "
+    "as a lagged input (a scratch experiment on the same toy, not in the FMUs) restores "
+    "action and reaction per step and the accuracy on the Hertz contact (3.4 % against "
+    "4.5 % at 0.5 ms) but not the trials (1.90 against 2.00), and on the light rail with "
+    "the damper it is 2.2 times less accurate; not pursued.")
 
 
 def outcome(r: dict) -> str:
