@@ -104,6 +104,18 @@ def pack(*arrays, dtype=float) -> np.ndarray:
 
 
 @kernel
+def table_views(tables, o, rows, n):
+    """One table packed in ``tables`` from position ``o``: its n abscissae, its values
+    (rows, n) and the slopes of its segments (rows, n - 1), and the position after it."""
+    x = tables[o:o + n]
+    o += n
+    values = tables[o:o + rows * n].reshape((rows, n))
+    o += rows * n
+    slopes = tables[o:o + rows * (n - 1)].reshape((rows, n - 1))
+    return x, values, slopes, o + rows * (n - 1)
+
+
+@kernel
 def contact_layout(ci, cr, tables):
     """Views of the packed contact constants: (side, flange, tread, polach) from ``cr``
     after its :data:`CR_FIELDS`, and the ten table arrays from ``tables``: the tabulated
@@ -116,25 +128,9 @@ def contact_layout(ci, cr, tables):
     flange = cr[o:o + 9]
     tread = cr[o + 9:o + 18]
     polach = cr[o + 18:o + 23]
-    o = 0
-    tab_x = tables[o:o + nt]
-    o += nt
-    tab_f = tables[o:o + rows * nt].reshape((rows, nt))
-    o += rows * nt
-    tab_s = tables[o:o + rows * (nt - 1)].reshape((rows, nt - 1))
-    o += rows * (nt - 1)
-    hx = tables[o:o + nh]
-    o += nh
-    hf = tables[o:o + 3 * nh].reshape((3, nh))
-    o += 3 * nh
-    hs = tables[o:o + 3 * (nh - 1)].reshape((3, nh - 1))
-    o += 3 * (nh - 1)
-    kx = tables[o:o + nk]
-    o += nk
-    kf = tables[o:o + 4 * nk].reshape((4, nk))
-    o += 4 * nk
-    ks = tables[o:o + 4 * (nk - 1)].reshape((4, nk - 1))
-    o += 4 * (nk - 1)
+    tab_x, tab_f, tab_s, o = table_views(tables, 0, rows, nt)
+    hx, hf, hs, o = table_views(tables, o, 3, nh)
+    kx, kf, ks, o = table_views(tables, o, 4, nk)
     scales = tables[o:o + 6].reshape((3, 2))
     return side, flange, tread, polach, (tab_x, tab_f, tab_s, hx, hf, hs, kx, kf, ks, scales)
 
