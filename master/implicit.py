@@ -87,6 +87,8 @@ solve even in H / 2**max_halvings raises CosimError naming the worst lagged inpu
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from . import implicit_kernels as kernels
@@ -120,10 +122,31 @@ class ImplicitInterface:
                  rtol: float = 1e-6, max_iterations: int = 8, max_halvings: int = 4,
                  predictor_order: int = 2, skip_exogenous: bool = True,
                  broyden_first: bool = True, criterion: str = "effect",
-                 scaled_broyden: bool = True, effect_rtol: float = 1e-4):
+                 scaled_broyden: bool = True, effect_rtol: float = 1e-4,
+                 predictor: str = "autoregressive", ar_order: int = 6, ar_window: int = 16,
+                 ar_ridge: float = 1e-8, ar_clip: float = 3.0):
         if predictor_order not in (0, 1, 2, 3):
             raise CosimError(f"implicit: predictor_order = {predictor_order!r} must be 0, 1, "
                              "2 or 3 (degree of the extrapolation of the lagged inputs)")
+        if predictor not in ("polynomial", "autoregressive"):
+            raise CosimError(f"implicit: predictor = {predictor!r} must be 'polynomial' or "
+                             "'autoregressive'")
+        if isinstance(ar_order, bool) or not isinstance(ar_order, int) \
+                or not predictor_order + 1 <= ar_order <= 16:
+            raise CosimError(f"implicit: ar_order = {ar_order!r} must be an integer from "
+                             f"predictor_order + 1 = {predictor_order + 1} to 16 (terms of "
+                             "the autoregressive predictor)")
+        if isinstance(ar_window, bool) or not isinstance(ar_window, int) \
+                or not ar_order <= ar_window <= 256:
+            raise CosimError(f"implicit: ar_window = {ar_window!r} must be an integer from "
+                             f"ar_order = {ar_order} to 256 (steps the predictor is fitted to)")
+        if not 0 < ar_ridge < 1:
+            raise CosimError(f"implicit: ar_ridge = {ar_ridge!r} must be in (0, 1) (pull of "
+                             "the predictor's coefficients towards the polynomial's)")
+        if not 0 <= ar_clip < 1e3:
+            raise CosimError(f"implicit: ar_clip = {ar_clip!r} must be in [0, 1000) (the "
+                             "largest departure from the polynomial prediction, in its "
+                             "running RMS errors)")
         self.exchange, self.order = exchange, order
         self.rtol, self.max_iterations, self.max_halvings = rtol, max_iterations, max_halvings
         self.predictor_order = predictor_order
@@ -191,7 +214,20 @@ class ImplicitInterface:
         # the last accepted lagged inputs and their times [s], a ring: the next accepted
         # goes to row ``self._head``; ``self._kept`` rows are valid; ``self._rows[head][m]``
         # the last m rows' positions, oldest first (the order the predictor sums them in)
-        keep = max(2, predictor_order + 1)
+        # the autoregressive predictor (``predictor``): fitted to the last ar_window steps,
+        # its coefficients pulled towards the polynomial's on equal steps (lag 1 first:
+        # (-1)**k C(d + 1, k + 1)), within ar_clip running RMS errors of the polynomial's
+        self.predictor = predictor
+        self.ar_order, self.ar_window = ar_order, ar_window
+        self.ar_ridge, self.ar_clip = ar_ridge, ar_clip
+        self._ar_rows = ar_window + ar_order if predictor == "autoregressive" else 0
+        d = predictor_order
+        self._prior = np.zeros(ar_order)
+        self._prior[:d + 1] = [(-1) ** k * math.comb(d + 1, k + 1) for k in range(d + 1)]
+        self._poly: np.ndarray | None = None        # the polynomial's last prediction
+        #: per lagged input, the running mean of the polynomial predictor's squared error
+        self.polynomial_mean_square = np.zeros(self.n)
+        keep = max(2, predictor_order + 1, self._ar_rows)
         self._history_t = np.zeros(keep)
         self._history_w = np.zeros((keep, self.n))
         self._head = self._kept = 0
@@ -261,6 +297,9 @@ class ImplicitInterface:
             self._advance(t, h / 2, depth + 1)
             self._advance(t + h / 2, h / 2, depth + 1)
             return
+        if self._ar_rows and self._poly is not None:
+            kernels.running_mean_square(self.polynomial_mean_square, w - self._poly,
+                                        PREDICTOR_MEMORY)
         head, keep = self._head, self._history_t.size
         self._history_t[head] = t + h
         self._history_w[head] = w
@@ -381,15 +420,26 @@ class ImplicitInterface:
     def _predict(self, t_end: float) -> np.ndarray:
         """Lagged inputs at ``t_end`` [s], extrapolated in time by the polynomial of degree
         ``predictor_order`` (or less while fewer steps are accepted) through the last
-        accepted values (Lagrange's form, any step sizes)."""
+        accepted values (Lagrange's form, any step sizes); with the autoregressive
+        ``predictor``, once ar_window + ar_order steps are accepted, by least-squares linear
+        prediction instead (``implicit_kernels.linear_prediction``), within ar_clip running
+        RMS errors of the polynomial's."""
         if not self._kept:
+            self._poly = None
             return self.exchange.values[self._src].copy()
         times, nodes, rows = self._history_t, self._history_w, self._rows[self._head]
         if self.predictor_order == 1 and self._kept >= 2:
             (t0, t1), (w0, w1) = times[rows[2]], nodes[rows[2]]
-            return w1 + (w1 - w0) * (t_end - t1) / (t1 - t0)
-        m = min(self.predictor_order + 1, self._kept)
-        return kernels.lagrange(times, nodes, rows[m], t_end)
+            poly = w1 + (w1 - w0) * (t_end - t1) / (t1 - t0)
+        else:
+            m = min(self.predictor_order + 1, self._kept)
+            poly = kernels.lagrange(times, nodes, rows[m], t_end)
+        self._poly = poly
+        if not self._ar_rows or self._kept < self._ar_rows:
+            return poly
+        return kernels.linear_prediction(times, nodes, rows[self._ar_rows], t_end,
+                                         self.ar_order, self.ar_ridge, self._prior, poly,
+                                         self.polynomial_mean_square, self.ar_clip)
 
     def _tol(self, w: np.ndarray) -> np.ndarray:
         """The tolerances of the lagged inputs at ``w`` (the class docstring's rtol rule)."""
@@ -495,3 +545,6 @@ class ImplicitInterface:
 
 #: Broyden updates of the kept inverse after which it is computed again from the Jacobian
 INVERSE_REFRESH = 64
+#: weight of the past in the polynomial predictor's running squared error (about the last
+#: ten steps count)
+PREDICTOR_MEMORY = 0.9

@@ -3,7 +3,8 @@ in few compiled calls: the residual and forward outputs of a trial, the toleranc
 within-tolerance tests, the scaled residual norm, the predictor's Lagrange extrapolation,
 the Newton step through a kept inverse of the Jacobian, Broyden's rank-one update of the
 Jacobian, of the forward outputs' sensitivity and (Sherman-Morrison) of the inverse, and
-the ``effect`` criterion's three tests.
+the ``effect`` criterion's three tests, and the predictor's least-squares linear prediction
+(an autoregressive model of each lagged input fitted to its last accepted values).
 
 Each function is written once in the subset of Python and numpy that numba compiles and is
 decorated with :func:`kernel`: ``numba.njit(cache=True)`` when numba is installed and
@@ -158,3 +159,94 @@ def effect_test(sensitivity, dw, r, f, fscale, fatol, tol, effect_rtol, rtol):
 def any_moved(values, idx, fixed):
     """Whether some values[idx] differ from ``fixed``."""
     return (values[idx] != fixed).any()
+
+
+@kernel
+def cholesky_solve(matrix, rhs):
+    """x with ``matrix`` x = ``rhs`` for a symmetric positive definite ``matrix`` (its
+    Cholesky factor, by hand: the normal equations of :func:`linear_prediction` are 4-10
+    wide, where LAPACK's call costs more than the arithmetic)."""
+    n = rhs.shape[0]
+    low = np.zeros((n, n))
+    for i in range(n):
+        for j in range(i + 1):
+            s = matrix[i, j]
+            for k in range(j):
+                s -= low[i, k] * low[j, k]
+            if i == j:
+                low[i, i] = np.sqrt(s) if s > 0 else np.inf
+            else:
+                low[i, j] = s / low[j, j]
+    y = np.zeros(n)
+    for i in range(n):
+        s = rhs[i]
+        for k in range(i):
+            s -= low[i, k] * y[k]
+        y[i] = s / low[i, i]
+    x = np.zeros(n)
+    for i in range(n - 1, -1, -1):
+        s = y[i]
+        for k in range(i + 1, n):
+            s -= low[k, i] * x[k]
+        x[i] = s / low[i, i]
+    return x
+
+
+@kernel
+def linear_prediction(times, nodes, rows, t_end, order, ridge, prior, fallback,
+                      mean_square, clip):
+    """Each lagged input at ``t_end`` [s] by least-squares linear prediction: the
+    autoregressive model x_k = sum_j a_j x_(k-j), j = 1 .. ``order``, fitted to the rows
+    ``rows`` of ``nodes`` (oldest first; m rows give m - order equations), its
+    coefficients pulled towards ``prior`` (the polynomial extrapolation's) by ``ridge``
+    (the normal equations A^T A + ridge I, the values scaled by their largest magnitude),
+    and evaluated one step on.  A signal that is a polynomial of degree d plus n damped
+    sinusoids obeys such a recurrence exactly for order >= d + 1 + 2 n, which the
+    polynomial extrapolation does not follow where a sinusoid turns by about a radian a
+    step.  Each prediction is kept within ``clip`` times the root of ``mean_square`` (the
+    polynomial's running squared error) of ``fallback`` (the polynomial's prediction), so
+    that a fit gone wild at a contact opening or closing costs no more than that predictor
+    would; the whole of ``fallback`` is returned where the rows and ``t_end`` are not
+    equally spaced (a halved step), and ``fallback`` of every input whose limit is 0 (the
+    polynomial exact so far: a function of time such as the curvature)."""
+    out = fallback.copy()
+    m = rows.shape[0]
+    h = t_end - times[rows[m - 1]]
+    for k in range(m - 1):
+        if abs(times[rows[k + 1]] - times[rows[k]] - h) > 1e-9 * abs(h):
+            return out
+    n_eq = m - order
+    design = np.zeros((n_eq, order))
+    target = np.zeros(n_eq)
+    for i in range(nodes.shape[1]):
+        limit = clip * np.sqrt(mean_square[i])
+        if not limit > 0:
+            continue
+        scale = 0.0
+        for k in range(m):
+            scale = max(scale, abs(nodes[rows[k], i]))
+        if scale == 0.0:
+            continue
+        for e in range(n_eq):
+            target[e] = nodes[rows[order + e], i] / scale
+            for j in range(order):
+                design[e, j] = nodes[rows[order + e - 1 - j], i] / scale
+        normal = design.T @ design
+        for j in range(order):
+            normal[j, j] += ridge
+        coef = cholesky_solve(normal, design.T @ target + ridge * prior)
+        value = 0.0
+        for j in range(order):
+            value += coef[j] * nodes[rows[m - 1 - j], i]
+        if not np.isfinite(value):
+            continue
+        out[i] = fallback[i] + min(max(value - fallback[i], -limit), limit)
+    return out
+
+
+@kernel
+def running_mean_square(mean_square, error, memory):
+    """``mean_square`` <- memory mean_square + (1 - memory) error**2, in place (the
+    predictor's running squared error per lagged input)."""
+    mean_square *= memory
+    mean_square += (1.0 - memory) * error * error

@@ -309,7 +309,7 @@ def test_the_quadratic_predictor_takes_a_quadratic_interface_in_one_trial_a_step
     trials, accepted = {}, {}
     for order in (1, 2):
         _, solver = ball_on_floor(lambda depth: 0.0, 1e-3, 40, x0=1.0, level=level,
-                                  predictor_order=order)
+                                  predictor="polynomial", predictor_order=order)
         trials[order] = solver.step_trials
         ex = solver.exchange
         accepted[order] = ex.values[ex.index("floor", "level")]
@@ -318,6 +318,34 @@ def test_the_quadratic_predictor_takes_a_quadratic_interface_in_one_trial_a_step
     assert trials[1][3:] == [2] * 37, trials[1]
     assert accepted[1] == pytest.approx(level(0.04), rel=1e-6)
     assert accepted[2] == pytest.approx(level(0.04), rel=1e-6)
+
+
+def test_the_autoregressive_predictor_follows_a_vibration_the_quadratic_misses():
+    """The floor's level vibrating at 1 rad per step (1 mm at 1000 rad/s about 0.01 m,
+    H = 1 ms; the ball in the air): the quadratic extrapolation misses it by about a
+    millimetre every step and takes two trials; the autoregressive predictor (the
+    default: order 6, fitted to 16 steps) hits it to round-off once its 22 steps are
+    accepted and the quadratic's running error lets it depart from it (ar_clip), one
+    trial a step from there; with ar_clip = 0 it is the quadratic.  All accept the level
+    to the tolerance."""
+    def level(t):
+        return 0.01 + 1e-3 * np.sin(1000.0 * t)            # [m] of t [s]
+
+    trials, accepted, solvers = {}, {}, {}
+    for name, options in (("quadratic", {"predictor": "polynomial"}),
+                          ("autoregressive", {}), ("clipped", {"ar_clip": 0.0})):
+        _, solver = ball_on_floor(lambda depth: 0.0, 1e-3, 60, x0=1.0, level=level,
+                                  **options)
+        trials[name], solvers[name] = solver.step_trials, solver
+        ex = solver.exchange
+        accepted[name] = ex.values[ex.index("floor", "level")]
+    assert solvers["autoregressive"].predictor == "autoregressive"
+    assert trials["quadratic"][3:] == [2] * 57, trials["quadratic"]
+    assert trials["autoregressive"][:22] == trials["quadratic"][:22]
+    assert trials["autoregressive"][22:] == [1] * 38, trials["autoregressive"]
+    assert trials["clipped"] == trials["quadratic"]
+    for name in trials:
+        assert accepted[name] == pytest.approx(level(0.06), rel=1e-6)
 
 
 def test_columns_of_inputs_no_iterate_changes_are_skipped_after_the_first_build():
@@ -419,7 +447,10 @@ def test_a_linearly_implicit_step_takes_an_exogenous_interface_in_one_trial():
 
 @pytest.mark.parametrize("option, value", [("predictor_order", 4),
                                            ("criterion", "step"), ("effect_rtol", 0.0),
-                                           ("effect_rtol", 1.5)])
+                                           ("effect_rtol", 1.5), ("predictor", "spline"),
+                                           ("ar_order", 2), ("ar_order", 6.0),
+                                           ("ar_window", 4), ("ar_ridge", 0.0),
+                                           ("ar_clip", -1.0)])
 def test_a_bad_option_is_refused_naming_it(option, value):
     with pytest.raises(CosimError) as err:
         ball_on_floor(hertz, 1e-3, 1, **{option: value})
@@ -449,6 +480,12 @@ def _kernel_cases(rng):
         "effect_test": (sens, dw, 1e-4 * rng.normal(size=n), 1e4 * rng.normal(size=m),
                         np.zeros(m), np.ones(m), np.full(n, 1e-2), 1e-4, 1e-6),
         "any_moved": (values, src, values[src] + (np.arange(n) == 3)),
+        "cholesky_solve": (jac @ jac.T + np.eye(n), rng.normal(size=n)),
+        "linear_prediction": (np.arange(24) * 1e-3, rng.normal(size=(24, n)),
+                              np.roll(np.arange(24), 5), 19e-3, 6, 1e-8,
+                              np.array([3.0, -3.0, 1.0, 0.0, 0.0, 0.0]), rng.normal(size=n),
+                              np.abs(rng.normal(size=n)), 3.0),
+        "running_mean_square": (np.abs(rng.normal(size=n)), rng.normal(size=n), 0.9),
     }
 
 
@@ -475,6 +512,46 @@ def test_the_compiled_kernels_agree_with_the_plain_functions():
         for a, b in zip(_flat(got) + [x for x in compiled_args if isinstance(x, np.ndarray)],
                         _flat(want) + [x for x in plain_args if isinstance(x, np.ndarray)]):
             np.testing.assert_allclose(a, b, rtol=1e-12, atol=0, err_msg=name)
+
+
+def test_linear_prediction_is_exact_on_a_trend_with_damped_vibrations():
+    """A quadratic trend plus two damped sinusoids (0.9 and 2.1 rad a step) obeys a
+    linear recurrence of order 3 + 2 * 2 = 7: fitted to 16 equally spaced steps with the
+    default ridge (1e-8), the prediction of the next value is the signal's to 1e-4 of its
+    range (measured 2.5e-5, the ridge's pull: 2e-8 at 1e-16), where the quadratic
+    extrapolation misses by more than a tenth of it (13 %); a prediction further from
+    the quadratic's than ``clip`` root mean squares is held there, a zero running error
+    keeps the quadratic's, and unequal steps (a halved one) give the fallback whole."""
+    from railcosim.master import implicit_kernels as kernels
+
+    order, window = 7, 16
+    k = np.arange(window + order + 1, dtype=float)
+    signal = np.column_stack([
+        1.0 + 0.01 * k + 1e-4 * k ** 2 + 0.1 * 0.98 ** k * np.sin(0.9 * k)
+        + 0.05 * 0.95 ** k * np.cos(2.1 * k + 0.3),
+        0.02 * np.sin(1.3 * k)])
+    times = 2.5e-4 * k
+    nodes, t_end, want = signal[:-1], times[-1], signal[-1]
+    rows = np.arange(window + order)
+    prior = np.zeros(order)
+    prior[:3] = [3.0, -3.0, 1.0]
+    quadratic = 3 * nodes[-1] - 3 * nodes[-2] + nodes[-3]
+    span = np.ptp(signal, axis=0)
+    assert np.all(np.abs(quadratic - want) > 0.1 * span)
+    wide = np.full(2, 1e6)
+    got = kernels.linear_prediction(times[:-1], nodes, rows, t_end, order, 1e-8, prior,
+                                    quadratic, wide, 3.0)
+    assert np.all(np.abs(got - want) < 1e-4 * span), (got - want) / span
+    tight = np.array([1e-4, 0.0]) ** 2
+    held = kernels.linear_prediction(times[:-1], nodes, rows, t_end, order, 1e-12, prior,
+                                     quadratic, tight, 3.0)
+    assert held[0] == pytest.approx(quadratic[0] + np.sign(want[0] - quadratic[0]) * 3e-4,
+                                    rel=1e-9)
+    assert held[1] == quadratic[1]
+    uneven = times[:-1].copy()
+    uneven[-1] -= 1.25e-4
+    assert np.array_equal(kernels.linear_prediction(uneven, nodes, rows, t_end, order, 1e-12,
+                                                    prior, quadratic, wide, 3.0), quadratic)
 
 
 def test_the_kept_inverse_follows_broydens_updates():
