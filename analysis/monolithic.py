@@ -10,7 +10,10 @@ does) with the fewest evaluations (on the default scenario bogie, track, bogie);
 evaluation at inputs not settled yet asks a model only for the settled outputs read from it
 (``Model.selected_outputs``: the bogie's speed and position for the track, without its
 contact, 1.3 us against 7 us for every output); an algebraic loop falls back to as many
-rounds over the scenario's order as there are components.  The order is made once into
+rounds over the scenario's order as there are components.  The evaluation order is the
+scenario's stepping order unless another one settles every output in fewer evaluations
+(``Assembly.evaluation_order``: the default scenario steps the track first for its
+co-simulation, its right-hand side evaluates bogie, track, bogie).  The order is made once into
 fixed programs of evaluations and index copies (``_LeanPlan``), each run as one
 straight-line Python function, so that a right-hand side costs the models' calls and
 little else: on the default scenario 16.6 us, of which the models' calls 12.6 (bogie
@@ -37,6 +40,7 @@ does not set takes that model's value, when the assembly is built and whenever
 from __future__ import annotations
 
 import importlib
+import itertools
 import operator
 from dataclasses import dataclass, field
 from typing import Callable, Union
@@ -60,6 +64,9 @@ def model_class(fmu: str):
     spec = specs[fmu]
     return getattr(importlib.import_module(f"railcosim.fmus.{spec.module}"), spec.model_class)
 
+
+#: the models of an assembly up to which :meth:`Assembly.evaluation_order` tries every order
+ORDER_SEARCH_MAX = 6
 
 #: what drives an input: a value, or a function of the model's state and inputs
 Drive = Union[float, Callable[[np.ndarray, np.ndarray], float]]
@@ -129,7 +136,28 @@ class Assembly:
         asm = cls(names, models, slices, links, order, explicit=explicit,
                   connections=list(scenario.connections))
         asm._bind(set(names))
+        asm.order = asm.evaluation_order()
         return asm
+
+    def evaluation_order(self) -> list[int]:
+        """The order whose :meth:`_plan` settles every output a connection reads in the
+        fewest evaluations: the current one (the scenario's stepping order) unless another
+        permutation needs fewer (tried for up to ``ORDER_SEARCH_MAX`` models; an algebraic
+        loop keeps the current order, whose rounds it falls back to).  The stepping order
+        is the co-simulation's choice (the default scenario steps the track first); the
+        right-hand side is the same in any order that settles every input, only its cost
+        differs (bogie, track, bogie: three evaluations, where track first needs four)."""
+        given = list(self.order)
+        if len(given) > ORDER_SEARCH_MAX:
+            return given
+        best, fewest = given, None
+        for candidate in itertools.permutations(given):
+            self.order = list(candidate)
+            plan = self._plan()
+            if plan is not None and (fewest is None or len(plan[1]) < fewest):
+                best, fewest = list(candidate), len(plan[1])
+        self.order = given
+        return best
 
     @property
     def bindings(self) -> list[ParameterBinding]:
