@@ -85,13 +85,18 @@ REFERENCE_RTOL = 1e-8    #: [1] the reference's DOP853 rtol (atol 1e-2 of it)
 REFERENCE_CHECK_RTOL = 1e-10  #: [1] the reference's own check
 RECORD = 1e-4  #: [s] the co-simulations record at least this often
 
-#: scheme label -> (algorithm, coupling order)
+BOGIE_FIRST = ("bogie", "track")   #: the track's rail motion lagged (the bogie's inputs)
+TRACK_FIRST = ("track", "bogie")   #: the bogie's wheel forces lagged (the track's inputs)
+#: scheme label -> (algorithm, coupling order, stepping order: None for the scenario's,
+#: which Jacobi does not depend on)
 SCHEMES = {
-    "Jacobi, order 0": ("jacobi", 0), "Jacobi, order 1": ("jacobi", 1),
-    "Jacobi, order 2": ("jacobi", 2),
-    "Gauss-Seidel, order 0": ("gauss-seidel", 0), "Gauss-Seidel, order 1": ("gauss-seidel", 1),
-    "Gauss-Seidel, order 2": ("gauss-seidel", 2),
-    "implicit": ("implicit", 1),
+    "Jacobi, order 0": ("jacobi", 0, None), "Jacobi, order 1": ("jacobi", 1, None),
+    "Jacobi, order 2": ("jacobi", 2, None),
+    "Gauss-Seidel, order 0": ("gauss-seidel", 0, BOGIE_FIRST),
+    "Gauss-Seidel, order 1": ("gauss-seidel", 1, BOGIE_FIRST),
+    "Gauss-Seidel, order 2": ("gauss-seidel", 2, BOGIE_FIRST),
+    "implicit, bogie first": ("implicit", 1, BOGIE_FIRST),
+    "implicit, track first": ("implicit", 1, TRACK_FIRST),
 }
 EXPLICIT_STEPS = (1e-5, 2e-5, 4e-5, 8e-5, 1.6e-4)  #: [s] rk4
 #: [s] the other cases run the explicit schemes with rk4 from this step up only (the
@@ -105,6 +110,9 @@ SOLVER_STEP_MAX = 2.5e-4  #: [s] RK4 step inside the FMUs (at most)
 ROS_PARAMETERS = {"solver.jacobian": "damping", "solver.jacobian_interval": 0.01}
 INTEGRATORS = ("rk4", "ros34pw2")
 TOLERANCE = 0.01  #: peak guiding force within 1 % of the reference (issue 4, section 2)
+#: the default takes at most this many doSteps per FMU per communication step on every case
+#: (issue 13, item 3: "at most 1.5 trials per step ... flange contact included")
+TRIALS_MAX = 1.5
 
 
 def ladder(case: str, algorithm: str, order: int, integrator: str) -> tuple:
@@ -152,12 +160,22 @@ def reference_run(case: str, stop: float, rtol: float, out: Path) -> dict:
             "stop_reason": run.stop_reason}
 
 
+def run_name(case: str, algorithm: str, order: int, integrator: str, step: float,
+             stepping) -> str:
+    """The folder of one run under ``RUNS``."""
+    first = f"_{stepping[0]}_first" if stepping else ""
+    return f"{case}_{algorithm}_{order}{first}_{integrator}_{step:g}"
+
+
 def cosim_run(case: str, algorithm: str, order: int, integrator: str, step: float,
-              stop: float, out: Path) -> dict:
-    """One co-simulation (runs in a worker, or in this process for the timing)."""
+              stop: float, out: Path, stepping=None) -> dict:
+    """One co-simulation (runs in a worker, or in this process for the timing);
+    ``stepping`` the components' stepping order (None: the scenario's)."""
     sc = load_scenario(CASES[case])
     sim = sc.simulation
     sim.algorithm, sim.coupling_order, sim.step, sim.stop_time = algorithm, order, step, stop
+    if stepping:
+        sim.order = list(stepping)
     sim.solver_step = None
     for comp in sc.components:          # a component without states ignores its integrator
         comp.parameters.update(solver_parameters(integrator, step))
@@ -169,7 +187,8 @@ def cosim_run(case: str, algorithm: str, order: int, integrator: str, step: floa
     res = run.results
     ok = run.completed and not run.stop_reason and len(res.time) > 1
     return {"case": case, "algorithm": algorithm, "order": order, "integrator": integrator,
-            "step_s": step, "completed": run.completed, "error": run.error,
+            "stepping": list(sim.order or []), "step_s": step, "completed": run.completed,
+            "error": run.error,
             "stop_reason": run.stop_reason, "wall_s": run.wall_time, "cpu_s": cpu,
             **(series(res) if ok else {"time": [], "lateral": [], "guiding": []}),
             "peak_guiding_N": float(np.max(guiding(res))) if ok else math.nan,
@@ -205,8 +224,9 @@ def rescore(data: dict) -> None:
     for r in data["rows"]:
         run = {"time": []}
         if r["completed"] and not r["stop_reason"]:
-            run = load(f"{r['case']}_{r['algorithm']}_{r['order']}_{r['integrator']}_"
-                       f"{r['step_s']:g}")
+            stepping = SCHEMES[r["scheme"]][2]
+            run = load(run_name(r["case"], r["algorithm"], r["order"], r["integrator"],
+                                r["step_s"], stepping))
         r.update(compare({**r, **run}, {**data["references"][r["case"]], **refs[r["case"]]}))
 
 
@@ -217,13 +237,15 @@ def jobs(stop: float, cases: list[str]) -> dict:
             out[(case, "reference", rtol, 0.0)] = (reference_run, {
                 "case": case, "stop": stop, "rtol": rtol,
                 "out": RUNS / f"{case}_reference_{rtol:g}"})
-        for label, (algorithm, order) in SCHEMES.items():
+        for label, (algorithm, order, stepping) in SCHEMES.items():
             for integrator in INTEGRATORS:
                 for h in ladder(case, algorithm, order, integrator):
                     out[(case, label, integrator, h)] = (cosim_run, {
                         "case": case, "algorithm": algorithm, "order": order,
                         "integrator": integrator, "step": h, "stop": stop,
-                        "out": RUNS / f"{case}_{algorithm}_{order}_{integrator}_{h:g}"})
+                        "stepping": stepping,
+                        "out": RUNS / run_name(case, algorithm, order, integrator, h,
+                                               stepping)})
     return out
 
 
@@ -269,9 +291,21 @@ def measure(stop: float, cases: list[str], workers: int | None, scheduler: str |
     return data
 
 
-def candidates(data: dict) -> list[dict]:
-    """Each scheme and integrator's largest step within TOLERANCE and stable on every case
-    (its row of the default case)."""
+def same_step(rows: list[dict], r: dict) -> list[dict]:
+    """The rows of every case with ``r``'s scheme, integrator and step."""
+    return [s for s in rows if (s["scheme"], s["integrator"], s["step_s"])
+            == (r["scheme"], r["integrator"], r["step_s"])]
+
+
+def within_trials(rows: list[dict], r: dict) -> bool:
+    """Whether ``r``'s scheme, integrator and step take at most TRIALS_MAX doSteps per FMU
+    per step on every case."""
+    return all(s["doSteps_per_fmu_step"] <= TRIALS_MAX for s in same_step(rows, r))
+
+
+def candidates(data: dict, trials_max: float = TRIALS_MAX) -> list[dict]:
+    """Each scheme and integrator's largest step within TOLERANCE, stable and within
+    ``trials_max`` doSteps per FMU per step on every case (its row of the default case)."""
     rows = data["rows"]
     out = []
     for label in SCHEMES:
@@ -281,10 +315,10 @@ def candidates(data: dict) -> list[dict]:
                 if (r["case"], r["scheme"], r["integrator"]) != (DEFAULT_CASE, label,
                                                                  integrator):
                     continue
-                same = [s for s in rows if (s["scheme"], s["integrator"], s["step_s"])
-                        == (label, integrator, r["step_s"])]
+                same = same_step(rows, r)
                 if len(same) == len(data["cases"]) and all(
-                        s["stable"] and abs(s["error_peak_guiding"]) <= TOLERANCE for s in same):
+                        s["stable"] and abs(s["error_peak_guiding"]) <= TOLERANCE
+                        and s["doSteps_per_fmu_step"] <= trials_max for s in same):
                     good.append(r)
             if good:
                 out.append(max(good, key=lambda r: r["step_s"]))
@@ -296,22 +330,28 @@ def timing(data: dict, repeats: int) -> None:
     process, interleaved, after one uncounted warm-up (module docstring); stored in the row
     as ``timed_cpu_s`` (and every run's in ``timed_cpus_s``)."""
     stop = data["stop_s"]
+    # the candidates within the trials criterion and, beside them, those within the peak
+    # tolerance alone (the report says what the criterion costs)
     chosen = candidates(data)
+    chosen += [r for r in candidates(data, math.inf) if all(r is not c for c in chosen)]
     for r in data["rows"]:
         for k in ("timed_cpu_s", "timed_cpus_s", "timed_wall_s", "timed_walls_s"):
             r.pop(k, None)
     if chosen:       # the kernels loaded and the FMUs built before any counted run
         r = chosen[0]
         cosim_run(DEFAULT_CASE, r["algorithm"], r["order"], r["integrator"], r["step_s"],
-                  min(stop, 0.01), RUNS / "timing_warmup")
+                  min(stop, 0.01), RUNS / "timing_warmup", SCHEMES[r["scheme"]][2])
     cpus = {id(r): [] for r in chosen}
     walls = {id(r): [] for r in chosen}
     for k in range(repeats):
         for r in chosen:
+            stepping = SCHEMES[r["scheme"]][2]
             run = cosim_run(DEFAULT_CASE, r["algorithm"], r["order"], r["integrator"],
                             r["step_s"], stop,
-                            RUNS / f"timing_{r['algorithm']}_{r['order']}_{r['integrator']}_"
-                                   f"{r['step_s']:g}")
+                            RUNS / ("timing_" + run_name(DEFAULT_CASE, r["algorithm"],
+                                                         r["order"], r["integrator"],
+                                                         r["step_s"], stepping)),
+                            stepping)
             cpus[id(r)].append(run["cpu_s"])
             walls[id(r)].append(run["wall_s"])
             print(f"timing {k + 1}/{repeats}: {r['scheme']}, {r['integrator']} at "
@@ -337,8 +377,9 @@ def orders(rows: list[dict]) -> None:
 
 def default_choice(rows: list[dict]) -> dict:
     """The run of least timed (median) CPU time whose peak guiding force is within
-    TOLERANCE on every case."""
-    good = [r for r in rows if "timed_cpu_s" in r]
+    TOLERANCE and whose doSteps per FMU per step are within TRIALS_MAX on every case (the
+    timed runs are those candidates)."""
+    good = [r for r in rows if "timed_cpu_s" in r and within_trials(rows, r)]
     return min(good, key=lambda r: r["timed_cpu_s"]) if good else {}
 
 
@@ -407,7 +448,35 @@ CRITERION = (
     "flange contact, and every step accepted with a residual left leaves its states "
     "inconsistent by it, which excites the rail's vibration on the Hertz springs so that the "
     "next prediction misses by about twice the tolerance, whatever the tolerance (1e-2: still "
-    "1.9-2.0 trials per step on the tread, 2.7 in flange contact, peak guiding force +0.44 %).")
+    "1.9-2.0 trials per step on the tread, 2.7 in flange contact, peak guiding force +0.44 %). "
+    "(These counts are those of the quadratic predictor with the bogie stepped first at "
+    "5e-4 s; the next paragraph has what the stepping order, the step and the "
+    "autoregressive predictor of the default change.)")
+
+
+#: issue 13's stepping order and predictor, measured by benchmarks/trials.py (not by this
+#: study): ``python benchmarks/trials.py --variants "previous,previous track first,0.5 ms,
+#: polynomial,default"`` (0.6 s) and ``--stop 3 --variants previous,polynomial,default``
+PREDICTOR = (
+    "**The stepping order and the predictor (issue 13, item 3).** Trials per step of "
+    "`python benchmarks/trials.py` (against the monolithic reference at rtol 1e-8 sampled "
+    "every 5e-5 s), from the default of before (5e-4 s, the bogie first, the quadratic "
+    "predictor) one change at a time: the track first 1.954 -> 1.759 (2.1 mm, 0.6 s) and "
+    "2.529 -> 2.085 (4.6 mm, 0.6 s), one Jacobian build instead of 12; the autoregressive "
+    "predictor (`master/implicit.py`: least-squares linear prediction of order 6 over the "
+    "last 16 steps, within 3 running RMS errors of the quadratic's) -> 1.538 and 1.907; at "
+    "2.5e-4 s with the quadratic 1.253 and 1.532, with the autoregressive predictor (the "
+    "default) **1.065 and 1.328**; over 3 s 1.954 -> 1.136 -> **1.013** (2.1 mm) and "
+    "3.201 -> 1.752 -> **1.440** (4.6 mm, the flange limit cycle; 93 Jacobian builds -> 1). "
+    "The forces ring at the rail's vibration on the Hertz springs, about 490 Hz vertically "
+    "(0.77 rad a step at 2.5e-4 s), which a recurrence of order 6 follows and a quadratic "
+    "does not: the predictor's median miss goes from 57-68 to 17-22 interface tolerances. "
+    "Neither the order nor the predictor changes the converged answer: peak and RMS "
+    "differences to the monolithic equal within 0.3 % at each step; the step does: over 3 s "
+    "of the 4.6 mm case the RMS differences of the guiding force and of the lateral "
+    "displacement fall from 3164 N and 1.79e-4 m at 5e-4 s to 1586 N and 4.37e-5 m at "
+    "2.5e-4 s. The default's 3 s of the 2.1 mm case take 2.35 s CPU against 3.03 s for the "
+    "default of before (one run each, two benchmarks sharing the 2 cores).")
 
 
 #: issue 13's contact linearised across the cut, measured by benchmarks/trials.py on commit
@@ -542,22 +611,31 @@ def write_report(data: dict, plots: list[str]) -> None:
     lines += [""]
     if best:
         timed = sorted((r for r in rows if "timed_cpu_s" in r), key=lambda r: r["timed_cpu_s"])
+
+        def trials(r):
+            return " / ".join(f"{s['doSteps_per_fmu_step']:.2f}" for s in same_step(rows, r))
+
         lines += [
             f"**Default.** The run of least CPU time with the peak guiding force within "
-            f"{100 * TOLERANCE:g} % of the monolithic one on every case is **{best['scheme']} "
-            f"with {best['integrator']} at H = {best['step_s']:g} s** (peak Y "
-            + ", ".join(f"{s['case']} {100 * s['error_peak_guiding']:+.3f} %" for s in rows
-                        if (s["scheme"], s["integrator"], s["step_s"])
-                        == (best["scheme"], best["integrator"], best["step_s"]))
-            + f"; median {best['timed_cpu_s']:.2f} s CPU over {data['repeats']} runs of "
-            f"{stop:g} s of the default case alone, a CPU real-time factor of "
-            f"{stop / best['timed_cpu_s']:.2f} including the set-up). Each scheme and "
-            "integrator's largest step within the tolerance on every case, timed: "
+            f"{100 * TOLERANCE:g} % of the monolithic one and at most {TRIALS_MAX:g} doSteps "
+            "per FMU per communication step (issue 13, item 3) on every case is "
+            f"**{best['scheme']} with {best['integrator']} at H = {best['step_s']:g} s** "
+            "(peak Y "
+            + ", ".join(f"{s['case']} {100 * s['error_peak_guiding']:+.3f} %"
+                        for s in same_step(rows, best))
+            + f"; doSteps per FMU per step {trials(best)}; median {best['timed_cpu_s']:.2f} s "
+            f"CPU over {data['repeats']} runs of {stop:g} s of the default case alone, a CPU "
+            f"real-time factor of {stop / best['timed_cpu_s']:.2f} including the set-up). "
+            "Timed, each scheme and integrator's largest step within the peak tolerance on "
+            "every case, and where that takes more trials, its largest step within both "
+            "(doSteps per FMU per step on the cases in brackets): "
             + ", ".join(f"{r['scheme']}, {r['integrator']} at {r['step_s']:g} s "
-                        f"{r['timed_cpu_s']:.2f} s" for r in timed) + ". "
+                        f"{r['timed_cpu_s']:.2f} s ({trials(r)}"
+                        + ("" if within_trials(rows, r) else f": over {TRIALS_MAX:g}") + ")"
+                        for r in timed) + ". "
             "The seed 001 scenarios use it; `tests/test_coupling.py` checks it on a short run.",
             ""]
-    lines += reading(data) + [CRITERION, "", LINEARISATION, ""]
+    lines += reading(data) + [CRITERION, "", PREDICTOR, "", LINEARISATION, ""]
     lines += [f"![{p}](coupling/{p})" for p in plots] + [""]
     DOC.write_text("\n".join(lines))
 
@@ -586,16 +664,26 @@ READING: list[str] = [
     "instability is that of the coupling across the wheel-rail cut, not of the integrators "
     "inside the FMUs.",
     "* The implicit solve holds the peak within 0.04 % on the 2.1 mm case from 1.25e-4 to "
-    "1e-3 s with either integrator, its lateral error 0.4e-3 to 2e-3 of the peak. Through "
-    "the 4.6 mm impacts RK4 holds 0.25 % up to 5e-4 s and ros34pw2 only up to 2.5e-4 s "
-    "(+1.9 % at 5e-4 s); at 1e-3 s both derail during the first impacts (0.42 s with RK4, "
-    "0.52 s with ros34pw2), and at 2e-3 s both derail on the 2.1 mm case too. The default "
+    "1e-3 s with either integrator and either stepping order, its lateral error 0.4e-3 to "
+    "2e-3 of the peak. Through the 4.6 mm impacts RK4 holds 0.24 % up to 5e-4 s and "
+    "ros34pw2 only up to 2.5e-4 s (+1.86 % at 5e-4 s); at 1e-3 s both derail during the first "
+    "impacts (0.42-0.52 s), and at 2e-3 s both derail on the 2.1 mm case too. The default "
     "must hold on the 4.6 mm case, which inherits it (`extends`).",
-    "* Cost: the implicit solve at 5e-4 s with RK4 at 2.5e-4 s inside takes 1.96 doSteps per "
-    "FMU per step (the effect criterion) and is the cheapest run within the tolerance on both "
-    "cases; ros34pw2 at 2.5e-4 s, its only admissible step, costs about 1.6 times more. "
-    "ros34pw2 at 1e-3 s would be as cheap as RK4 at 1e-3 s on the 2.1 mm case alone (0.5 s "
-    "CPU on a worker against 0.8 s at 5e-4 s) but does not survive the 4.6 mm impacts.",
+    "* The stepping order changes the trials, not the answer: the bogie first or the track "
+    "first give the same errors to two or three digits at every step (the converged "
+    "interface is the same within its tolerances), but with the track first the lagged "
+    "inputs are the bogie's 10 wheel forces and speed instead of the track's 22 rail states, "
+    "and its solve takes 1.05 / 1.39 doSteps per FMU per step at 2.5e-4 s (2.1 mm / 4.6 mm) "
+    "against 1.18 / 1.78 with the bogie first, 1.53 / 2.01 at 5e-4 s against 1.81 / 2.78. "
+    "With the bogie first only 1.25e-4 s stays within 1.5 on both cases (1.03 / 1.31), at "
+    "twice the CPU of the default.",
+    "* Cost: the cheapest run within the peak tolerance is the implicit solve at 5e-4 s with "
+    "the track first and RK4 at 2.5e-4 s inside, 20 % cheaper than the default, but it takes "
+    "1.53 / 2.01 trials per step and has 3.8 times the default's lateral error in the 4.6 mm "
+    "impacts (7.7e-3 against 2.0e-3); the default, 2.5e-4 s with the track first, is the "
+    "cheapest within both criteria; ros34pw2 at 2.5e-4 s takes the same trials for 20 % more "
+    "CPU. ros34pw2 at 1e-3 s would be as cheap as RK4 at 1e-3 s on the 2.1 mm case alone but "
+    "does not survive the 4.6 mm impacts.",
 ]
 
 
