@@ -7,8 +7,9 @@
 Runs the first ``--stop`` s of the default scenario (``scenarios/y32_defect_2.1mm.toml``,
 the Y32 bogie on the elastic track over the 2.1 mm defect at 66.22 m/s, on the tread) and
 of its 4.6 mm twin (flange contact from about 0.34 s) with each variant of
-``railcosim.master.implicit.ImplicitInterface`` (``VARIANTS``: its keyword arguments) and
-prints per case and variant:
+``railcosim.master.implicit.ImplicitInterface`` (``VARIANTS``: its keyword arguments, but
+for ``step`` and ``order``, which set the scenario's communication step and stepping
+order) and prints per case and variant:
 
 - trials (doSteps per FMU) per communication step: mean, median and histogram;
 - the finite-difference Jacobian builds and the trials they cost;
@@ -17,15 +18,33 @@ prints per case and variant:
   and the share of steps within one tolerance;
 - the peak guiding force of the leading wheelset at the communication points [kN] and its
   difference to the monolithic reference (``railcosim.analysis.monolithic``, DOP853 at
-  rtol 1e-8, sampled at the same points; computed once per case and stop time and kept in
-  ``--out``), and the largest difference of the leading wheelset's lateral displacement
-  to the reference's, relative to the reference's largest value;
+  rtol 1e-8, atol 1e-10, sampled every ``REFERENCE_SAMPLE`` = 5e-5 s, a divisor of every
+  variant's step; computed once per case and stop time and kept in ``--out``), and the
+  largest difference of the leading wheelset's lateral displacement to the reference's,
+  relative to the reference's largest value;
 - the CPU time of the run [s] (``time.process_time``, median of ``--repeat``, variants
   run alternately);
 - the mean trials per step by phase (``PHASES``: before the defect, on the tread, flange
   contact of the 4.6 mm case, its limit cycle after 0.6 s), and the largest and RMS
   differences of the guiding force [N] and lateral displacement [m] histories to the
   reference's.
+
+Measured with the default of issue 13's end (H = 0.25 ms, the track first, the
+autoregressive predictor; ``--variants "previous,previous track first,0.5 ms,polynomial,
+default"`` on 0.6 s, ``--stop 3 --variants previous,polynomial,default``): trials per step
+from the default of before (``previous``: 0.5 ms, the bogie first, the quadratic
+predictor) 1.954 -> 1.759 (the track first) -> 1.538 (the autoregressive predictor) on 0.6 s
+of the 2.1 mm case, 2.529 -> 2.085 -> 1.907 on the 4.6 mm one; at 0.25 ms 1.253
+(``polynomial``) and **1.065** (``default``), 1.532 and **1.328**; over 3 s 1.954 / 1.136 /
+**1.013** and 3.201 / 1.752 / **1.440** (previous / polynomial / default; Jacobian builds
+1 / 1 / 1 and 93 / 1 / 1).  Peak guiding force +0.030 % -> +0.023 % and -0.292 % ->
+-0.261 %; RMS differences over 3 s of the 4.6 mm case 3164 -> 1586 N (guiding force) and
+1.79e-4 -> 4.37e-5 m (lateral): the step, not the order or the predictor (equal within
+0.3 % at each step).  CPU of 3 s of the 2.1 mm case 3.03 / 2.74 / 2.35 s (one run each,
+two benchmarks on the 2 cores).
+
+The figures below were measured before (H = 0.5 ms, the bogie first) and against the
+reference sampled at the communication points (0.5 ms), rtol 1e-8.
 
 Measured with the effect criterion (the default since ba7045f; ``--variants
 old,residual,default --repeat 3``, 0.6 s): trials per step 3.04 / 2.35 / 1.95 on the
@@ -78,9 +97,17 @@ LATERAL = "bogie.axle1.wheelset.lateral"
 
 #: ImplicitInterface keyword arguments of the solve before issue 13's item 3: linear
 #: predictor, every column by finite differences, a rebuild on every stall, Broyden unscaled
-OLD = {"predictor_order": 1, "skip_exogenous": False, "broyden_first": False,
-       "scaled_broyden": False, "criterion": "residual"}
-#: the variants, each one change more than the one before it up to the default
+OLD = {"predictor": "polynomial", "predictor_order": 1, "skip_exogenous": False,
+       "broyden_first": False, "scaled_broyden": False, "criterion": "residual"}
+#: a variant's keys that set the scenario's [simulation] instead of ImplicitInterface's
+#: arguments: the communication step [s] and the stepping order
+SIMULATION_KEYS = ("step", "order")
+BOGIE_FIRST = ["bogie", "track"]
+#: the default of before the stepping order and the predictor (session 8): H = 0.5 ms, the
+#: bogie first, the quadratic predictor
+PREVIOUS = {"step": 5e-4, "order": BOGIE_FIRST, "predictor": "polynomial"}
+#: the variants: the solve's options one by one from OLD (at the scenario's step and order),
+#: then the step, the stepping order and the predictor
 VARIANTS = {
     "old": OLD,
     "quadratic": {**OLD, "predictor_order": 2},
@@ -100,6 +127,14 @@ VARIANTS = {
     "effect 3e-2": {"effect_rtol": 3e-2},
     "effect 1e-3 linear": {"effect_rtol": 1e-3, "predictor_order": 1},
     "effect 1e-3 cubic": {"effect_rtol": 1e-3, "predictor_order": 3},
+    "previous": PREVIOUS,
+    "previous track first": {**PREVIOUS, "order": ["track", "bogie"]},
+    "0.5 ms": {"step": 5e-4},
+    "bogie first": {"order": BOGIE_FIRST},
+    "bogie first polynomial": {"order": BOGIE_FIRST, "predictor": "polynomial"},
+    "polynomial": {"predictor": "polynomial"},
+    "ar unclipped": {"ar_clip": 999.0},
+    "ar order 8": {"ar_order": 8, "ar_window": 24},
 }
 #: phases of the runs [s]: before the defect, the defect on the tread (2.1 mm: all of it),
 #: flange contact of the 4.6 mm case, its limit cycle after the defect
@@ -111,8 +146,12 @@ PHASES = ((0.0, 0.1), (0.1, 0.35), (0.35, 0.6), (0.6, float("inf")))
 FMU_DIR: Path | None = None
 
 
-def scenario(case: str, stop: float):
+def scenario(case: str, stop: float, simulation: dict | None = None):
+    """The case over ``stop`` [s] recording the guiding forces and the lateral displacement
+    at every step; ``simulation``: [simulation] settings to change (SIMULATION_KEYS)."""
     sc = load_scenario(ROOT / "scenarios" / f"{case}.toml")
+    for key, value in (simulation or {}).items():
+        setattr(sc.simulation, key, value)
     if FMU_DIR is not None:
         for comp in sc.components:
             comp.fmu = str(FMU_DIR / f"{comp.fmu}.fmu")
@@ -127,11 +166,20 @@ def peak(results: Results) -> float:
     return float(np.max(guiding(results)))
 
 
+#: [s] the monolithic reference records this often (a divisor of every variant's step, so
+#: that the history differences compare at the reference's own instants, not between them)
+REFERENCE_SAMPLE = 5e-5
+#: the reference's DOP853 tolerances (relative [1]; absolute, in the states' SI units)
+REFERENCE_RTOL, REFERENCE_ATOL = 1e-8, 1e-10
+
+
 def reference(case: str, stop: float, out: Path) -> Results:
-    """The monolithic reference's results, computed once into ``out``."""
-    folder = out / f"mono_{case}_{stop:g}"
+    """The monolithic reference's results (DOP853 at REFERENCE_RTOL, sampled every
+    REFERENCE_SAMPLE), computed once into ``out``."""
+    folder = out / f"mono_{case}_{stop:g}_{REFERENCE_SAMPLE:g}"
     if not (folder / "results.csv").is_file():
-        run = simulate_monolithic(scenario(case, stop), folder)
+        run = simulate_monolithic(scenario(case, stop, {"step": REFERENCE_SAMPLE}), folder,
+                                  rtol=REFERENCE_RTOL, atol=REFERENCE_ATOL)
         if not run.completed:
             raise RuntimeError(f"monolithic {case}: {run.error or run.stop_reason}")
     return Results.from_csv(folder / "results.csv")
@@ -164,8 +212,11 @@ def guiding(results: Results) -> np.ndarray:
 
 def run_variant(case: str, stop: float, options: dict, out: Path,
                 ref: Results | None = None) -> dict:
-    """One co-simulation with ``ImplicitInterface(**options)``; its counts and peak."""
-    sc = scenario(case, stop)
+    """One co-simulation with ``ImplicitInterface(**options)`` (the SIMULATION_KEYS among
+    them set the scenario instead); its counts and peak."""
+    simulation = {k: v for k, v in options.items() if k in SIMULATION_KEYS}
+    options = {k: v for k, v in options.items() if k not in SIMULATION_KEYS}
+    sc = scenario(case, stop, simulation)
     settings = sc.simulation
     system = load_system(sc)
     execution = Execution(system, settings)
@@ -185,7 +236,8 @@ def run_variant(case: str, stop: float, options: dict, out: Path,
     phases = {f"{a:g}-{min(b, stop):g}": float(trials[(times >= a) & (times < b)].mean())
               for a, b in PHASES if a < stop}
     res = Results.from_csv(recording.path)
-    return {"cpu_s": cpu, "trials_per_step": float(trials.mean()),
+    return {"cpu_s": cpu, "step_s": settings.step, "order": list(settings.order or []),
+            "trials_per_step": float(trials.mean()),
             "median_trials": float(np.median(trials)),
             "histogram": {int(k): int(v) for k, v in zip(*np.unique(trials,
                                                                    return_counts=True))},
@@ -203,7 +255,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--stop", type=float, default=0.6, help="simulated time [s]")
     parser.add_argument("--repeat", type=int, default=1, help="runs per variant (CPU median)")
-    parser.add_argument("--variants", default="old,residual,default",
+    parser.add_argument("--variants", default="previous,polynomial,default",
                         help=f"comma-separated, of {', '.join(VARIANTS)}")
     parser.add_argument("--cases", default=",".join(CASES))
     parser.add_argument("--out", type=Path, default=ROOT / "results" / "trials")
@@ -230,7 +282,7 @@ def main() -> None:
         for _ in range(args.repeat):               # variants alternately (a noisy machine)
             for v in variants:
                 runs[v].append(run_variant(case, args.stop, VARIANTS[v],
-                                           args.out / f"{case}_{v}", ref_results))
+                                           args.out / f"{case}_{args.stop:g}_{v}", ref_results))
         print(f"\n{case}, 0-{args.stop:g} s; monolithic peak guiding force "
               f"{ref / 1e3:.3f} kN")
         print(f"{'variant':<18} {'trials/step':>11} {'median':>6} {'jac builds':>10} "
