@@ -6,7 +6,10 @@ values of their *lagged* inputs (those fed by components later in the order) fro
 start of the step.  This scheme makes those values consistent at the end of the step:
 
 1. save the state of every component (``fmi2GetFMUstate``);
-2. guess the lagged inputs at t + H: the polynomial of degree ``predictor_order`` (2 by
+2. guess the lagged inputs at t + H: by default (``predictor = "autoregressive"``) the
+   least-squares linear prediction of each from its last ``ar_window`` accepted values,
+   kept within ``ar_clip`` running RMS errors of the polynomial extrapolation (below);
+   with ``predictor = "polynomial"`` the polynomial of degree ``predictor_order`` (2 by
    default; 1 before issue 13) through the last accepted values, extrapolated;
 3. trial step: restore the states (not before the first trial: the components are at
    them), set every input once (the lagged ones to the guess), step every component in
@@ -31,8 +34,9 @@ With the forces of a wheel depending mostly on its own rail, the Jacobian is clo
 diagonal, and one or two Newton iterations per step suffice once it is known (see
 ``docs/interfaces.md`` for the measured iteration counts).  What each option saves on the
 Y32 bogie over the elastic track, tread and flange contact, is measured by
-``benchmarks/trials.py``: 3.04 -> 2.35 (residual criterion) -> 1.95 (effect criterion, the
-default) trials per step on 0.6 s of the default scenario, 4.21 -> 3.31 -> 2.53 on the
+``benchmarks/trials.py``: 3.04 -> 2.35 (residual criterion) -> 1.95 (effect criterion)
+trials per step on 0.6 s of the default scenario at H = 0.5 ms, the bogie stepped first,
+the quadratic predictor, 4.21 -> 3.31 -> 2.53 on the
 4.6 mm defect with its flange contact, 4.48 -> 3.17 (residual -> effect) over 3 s of it
 (the flange limit cycle); the peak guiding force, the RMS differences of the guiding force
 and lateral displacement histories to the monolithic reference unchanged within 0.1 %.
@@ -48,6 +52,34 @@ rail's state and the track applying the forces at its own rail motion (commit 50
 reverted) takes 1.70 / 2.10 trials a step, but breaks action and reaction within the step
 and doubles the lateral drift from the monolithic over 3 s of flange contact
 (``docs/coupling.md``).
+
+The predictor and the stepping order (issue 13, item 3).  The interface signals of the
+bogie on the elastic track carry the rail's vibration on the Hertz springs: the vertical
+wheel forces ring at about 490 Hz (0.77 rad per step at H = 0.25 ms, 1.5 at 0.5 ms), the
+lateral ones up to the step's Nyquist frequency (spectra of 0.1-0.6 s of the 2.1 mm case at
+0.5 ms; the monolithic reference's guiding force has 55-60 % of the co-simulation's
+amplitude above 400 Hz: the vibration is physical, the coupling's residuals add to it).  A
+polynomial extrapolation does not follow a sinusoid that turns by a radian a step; a
+linear recurrence does: a trend of degree d plus n damped sinusoids obeys
+x_k = sum_j a_j x_(k-j) exactly for order >= d + 1 + 2 n.  The autoregressive predictor
+fits a_1..a_p (``ar_order`` = 6) per lagged input to its last ``ar_window`` = 16 steps by
+least squares (``implicit_kernels.linear_prediction``: the values scaled by their largest
+magnitude, the coefficients pulled towards the polynomial's on equal steps by a ridge of
+``ar_ridge`` = 1e-8), and keeps each prediction within ``ar_clip`` = 3 running RMS errors
+of the polynomial's (``PREDICTOR_MEMORY``: about the last ten steps), so that a fit gone
+wild at a contact opening or closing costs no more than the polynomial would; without
+that clip such misses stall Newton and cost 6-14 Jacobian builds on 0.6 s of flange
+contact.  It needs ar_window + ar_order accepted steps of equal length; before them, after
+a halved step and for inputs the polynomial follows exactly (curvature, cant) it is the
+polynomial.  With the track stepped first (``order = ["track", "bogie"]``), the lagged
+inputs are the bogie's 10 wheel forces and speed instead of the track's 22 rail states,
+which a step's residual moves less (0.6 s, H = 0.5 ms, quadratic predictor: 1.95 -> 1.76
+trials per step on the 2.1 mm defect, 2.53 -> 2.09 on the 4.6 mm one, 3 s of it 3.20 ->
+2.44, one Jacobian build instead of 1-93, the peak and the RMS differences to the
+monolithic unchanged within 0.3 %).  Trials per step at the default H = 0.25 ms, track
+first, quadratic -> autoregressive: 1.253 -> 1.065 (2.1 mm, 0.6 s), 1.532 -> 1.328
+(4.6 mm, 0.6 s), 1.752 -> 1.440 (4.6 mm, 3 s); at 0.5 ms 1.76 -> 1.54 and 2.09 -> 1.91
+(``benchmarks/trials.py``).
 
 The ``effect`` criterion (after the interface-Jacobian co-simulation of Sadjina et al.
 2017: a step corrected through the coupling Jacobian instead of being stepped again).  The

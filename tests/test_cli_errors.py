@@ -304,7 +304,7 @@ def test_an_internal_error_is_one_line_with_the_traceback_behind_v(fmu_dir, tmp_
 RIGID = """
 extends = "y32_defect_2.1mm.toml"   # the default scenario, found among the packaged ones
 [simulation]
-stop_time = 0.005                   # ten steps
+stop_time = 0.005                   # twenty steps of the default's 0.25 ms
 [components.track]
 replace = true                      # nothing of the elastic track is inherited
 fmu = "RigidTrack"
@@ -333,7 +333,8 @@ def test_extends_swaps_the_track_of_the_default_scenario(fmu_dir, tmp_path):
     r = railcosim("run", path, "--out", tmp_path / "o", "--no-plots")
     assert r.returncode == 0, r.stderr
     summary = json.loads((tmp_path / "o" / "summary.json").read_text())
-    assert summary["completed"] and summary["steps"] == 10
+    assert summary["completed"]
+    assert summary["steps"] == round(0.005 / default.simulation.step) == 20
     # a rigid track: the rail is where the irregularity puts it (no rail deflection)
     rows = Results.from_csv(tmp_path / "o" / "results.csv")
     assert list(rows["track.axle1.left.rail_lateral"]) == \

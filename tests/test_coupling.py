@@ -60,3 +60,15 @@ def test_default_coupling_follows_the_reference_displacement(runs):
     y_ref = np.interp(t, ref.time, ref[SIGNALS[0]])
     # docs/coupling.md: the default's largest lateral error is a few 1e-3 of the peak
     assert np.max(np.abs(y - y_ref)) < 0.01 * np.max(np.abs(ref[SIGNALS[0]]))
+
+
+@pytest.mark.slow
+def test_default_coupling_takes_at_most_1_5_trials_per_step_through_the_flange_impacts(runs):
+    """Issue 13, item 3: the implicit solve of the default (track first, the autoregressive
+    predictor, H = 0.25 ms) converges in at most 1.5 doSteps per FMU per communication step
+    on average through the first flange impacts of the 4.6 mm case (measured 1.35 over these
+    0.7 s; 1.44 over 3 s, ``benchmarks/trials.py``)."""
+    cosim, _ = runs
+    stats = cosim.algorithm_stats
+    assert stats["steps"] == round(STOP / _scenario().simulation.step)
+    assert stats["trials"] / stats["steps"] <= 1.5, stats
