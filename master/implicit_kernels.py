@@ -216,25 +216,36 @@ def linear_prediction(times, nodes, rows, t_end, order, ridge, prior, fallback,
         if abs(times[rows[k + 1]] - times[rows[k]] - h) > 1e-9 * abs(h):
             return out
     n_eq = m - order
-    design = np.zeros((n_eq, order))
-    target = np.zeros(n_eq)
+    normal = np.zeros((order, order))
+    rhs = np.zeros(order)
+    column = np.zeros(m)
     for i in range(nodes.shape[1]):
         limit = clip * np.sqrt(mean_square[i])
         if not limit > 0:
             continue
         scale = 0.0
         for k in range(m):
-            scale = max(scale, abs(nodes[rows[k], i]))
+            column[k] = nodes[rows[k], i]
+            scale = max(scale, abs(column[k]))
         if scale == 0.0:
             continue
-        for e in range(n_eq):
-            target[e] = nodes[rows[order + e], i] / scale
-            for j in range(order):
-                design[e, j] = nodes[rows[order + e - 1 - j], i] / scale
-        normal = design.T @ design
+        for k in range(m):
+            column[k] /= scale
+        # the normal equations of the design matrix A[e, j] = x[order + e - 1 - j] and the
+        # target b[e] = x[order + e], summed directly (no BLAS call on 16 x 6 numbers)
         for j in range(order):
+            g = ridge * prior[j]
+            for e in range(n_eq):
+                g += column[order + e - 1 - j] * column[order + e]
+            rhs[j] = g
+            for q in range(j + 1):
+                a = 0.0
+                for e in range(n_eq):
+                    a += column[order + e - 1 - j] * column[order + e - 1 - q]
+                normal[j, q] = a
+                normal[q, j] = a
             normal[j, j] += ridge
-        coef = cholesky_solve(normal, design.T @ target + ridge * prior)
+        coef = cholesky_solve(normal, rhs)
         value = 0.0
         for j in range(order):
             value += coef[j] * nodes[rows[m - 1 - j], i]
