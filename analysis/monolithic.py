@@ -318,6 +318,23 @@ class Assembly:
             return run(models, driven, t, x)
         return rhs
 
+    def frozen_end_step(self) -> Callable[[float, np.ndarray], None]:
+        """:meth:`end_step` as a function of (t [s], x) without its per-call check (as
+        :meth:`frozen_rhs`), for the reference run's loop over the communication points,
+        in which nothing of the assembly changes; with an algebraic loop it is
+        :meth:`end_step`."""
+        lean = self._lean() if self.__dict__.get("_memo") is None else None
+        if lean is None:
+            return self.end_step
+        run, models, driven, slices = lean.run_step, self.models, self.driven, self.slices
+        stepping = [(models[i], slices[i], i) for i in lean.stepping]
+
+        def end_step(t, x):
+            us, _ = run(models, driven, t, x)
+            for model, sl, i in stepping:
+                model.end_step(t, x[sl], us[i])
+        return end_step
+
     # -- the evaluation order ------------------------------------------------------------
     def _structure_key(self) -> tuple:
         return (tuple(map(id, self.models)), tuple(self.order), len(self.links),
@@ -848,11 +865,12 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
     recorder = CsvRecorder(out_dir / "results.csv", [f"{c}.{v}" for c, v in signals], units)
     stop_reason = None
     row = np.empty(len(signals))
+    advance = asm.frozen_end_step()
     try:
         for j, t in enumerate(sol.t):
             x = sol.y[:, j]
             if j not in recorded:   # the discrete states need their models' inputs only
-                asm.end_step(t, x)
+                advance(t, x)
                 continue
             us, ys = asm.inputs_outputs(t, x)
             for m, sl, u in zip(asm.models, asm.slices, us):
