@@ -6,8 +6,12 @@ receives, on buffers allocated once (``railcosim.master.component.RealBatch``).
 (``railcosim.master.algorithms``, ``railcosim.master.implicit``) and the observers
 (``railcosim.master.observers``) see the FMUs only through it.  The coupling reads only
 what some input needs, on every trial step; what an observer wants besides (recorded
-signals, stop conditions) it fetches through a ``Probe`` when it needs it, at a
-communication point and on its own cadence (issue 13, "lean FMI traffic").  Values are in
+signals) it fetches through a ``Probe`` when it needs it, at a communication point and on
+its own cadence (issue 13, "lean FMI traffic").  The outputs an observer tests at every
+communication point (the stop conditions) are ``watched``: read in the same batched get as
+the connected ones, on every trial, so that the probe takes them from the table instead of
+a get of its own per step (one value more per trial against a call per step: 3.8 us a
+step on the default scenario at H = 0.25 ms, ``benchmarks/master_overhead.py``).  Values are in
 the SI unit of each variable (the connections are unit-checked by the ``System``).
 """
 
@@ -22,20 +26,30 @@ from .system import System
 class Exchange:
     """Where each connected input's value comes from, as flat index arrays.
 
-    ``read(name)`` stores the connected outputs of one component in the flat value table
-    ``values``; ``write(name)`` gathers the values of its inputs from that table into its
-    input buffer (``inputs(name)``) and sets them in one call (``send(name)``).  An
+    ``read(name)`` stores the connected outputs of one component (and the ``watched``
+    ones, (component, output) pairs that observers test at every communication point) in
+    the flat value table ``values``; ``write(name)`` gathers the values of its inputs from
+    that table into its input buffer (``inputs(name)``) and sets them in one call
+    (``send(name)``).  An
     algorithm that sets some inputs to values of its own (the implicit solve's lagged
     inputs) overwrites them in ``inputs(name)`` before ``send(name)``: one set per input.
     """
 
-    def __init__(self, system: System, components: dict[str, Component]):
+    def __init__(self, system: System, components: dict[str, Component],
+                 watched: list[tuple[str, str]] = ()):
         self.system = system
         self.components = components
         wanted: dict[str, list[str]] = {n: [] for n in system.names}
         for c in system.connections:
             if c.output not in wanted[c.source]:
                 wanted[c.source].append(c.output)
+        # the watched outputs after the connected ones (``index`` of a connected output is
+        # the same with or without them)
+        for comp, var in watched:
+            if var not in wanted[comp]:
+                wanted[comp].append(var)
+        #: per component, the outputs read on every trial: the connected ones, then the
+        #: watched ones
         self.read_names = wanted
         self.slices: dict[str, slice] = {}
         offset = 0

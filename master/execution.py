@@ -48,7 +48,7 @@ from .component import Component
 from .errors import CosimError, ScenarioError
 from .exchange import Exchange
 from .observers import Observer
-from .scenario import SimulationSettings, step_count
+from .scenario import SimulationSettings, parse_condition, step_count
 from .system import System
 
 
@@ -108,7 +108,11 @@ class Execution:
                 comp.instantiate(s.start_time, s.stop_time)
                 comp.set_parameters(self.parameters[n])
             self.bound_parameters = bind_parameters(system, components)
-            exchange = Exchange(system, {n: components[n] for n in order})
+            # the stop conditions' outputs read with the connected ones (Exchange: watched)
+            # (those naming no output are StopConditions' to refuse, with its message)
+            watched = [(c, v) for c, v, _, _ in map(parse_condition, s.stop_when)
+                       if c in system.fmus and v in system.fmus[c].names("output")]
+            exchange = Exchange(system, {n: components[n] for n in order}, watched)
             for _ in range(len(order)):   # let initial values settle through the chain
                 exchange.read_all()
                 exchange.write_all()

@@ -58,8 +58,10 @@ def test_a_trial_sets_each_input_once_and_gets_only_the_connected_outputs(
         fmu_dir, run_dir, monkeypatch):
     """Implicit solve on the stiff loop, every output recorded every 4th step and a stop
     condition on m2.x, which no input reads: per trial one set per component with each of
-    its connected inputs once and one get of its connected outputs; m2.x is fetched once
-    per recorded row and once per step for the stop condition, never in a trial."""
+    its connected inputs once and one get of its connected outputs, m2's with m2.x after
+    them (watched: the stop condition tests it at every step, so it comes with the get the
+    trial makes anyway, not with a get of its own per step); the recording fetches the
+    other outputs once per recorded row, m2.x from the table."""
     sc = two_masses("implicit", 0.01, 0.2, stop_when=["m2.x > 100"])
     system = load_system(sc, fmu_dir)
     calls: list = []
@@ -95,13 +97,16 @@ def test_a_trial_sets_each_input_once_and_gets_only_the_connected_outputs(
     m2_x = vrs("m2", ["x"])
     puts = [(c, v) for kind, c, v in during if kind == "put"]
     gets = [(c, v) for kind, c, v in during if kind == "get"]
+    read = {"m1": connected_out["m1"], "m2": connected_out["m2"] + m2_x}
+    rows = 1 + steps // decimation                    # the start row and every 4th step
     for comp in ("m1", "m2"):
         mine = [v for c, v in puts if c == comp]
         assert len(mine) == trials and set(mine) == {connected_in[comp]}
         assert len(set(connected_in[comp])) == len(connected_in[comp])   # each input once
-        assert [v for c, v in gets if c == comp and v != m2_x] == [connected_out[comp]] * trials
-    rows = 1 + steps // decimation                    # the start row and every 4th step
-    assert gets.count(("m2", m2_x)) == rows + steps
+        assert [v for c, v in gets if c == comp and v == read[comp]] == [read[comp]] * trials
+        others = [v for c, v in gets if c == comp and v != read[comp]]
+        assert len(others) <= rows and not any(set(v) & set(m2_x) for v in others)
+    assert len(gets) <= 2 * trials + 2 * rows
     assert len(Results.from_csv(run_dir / "results.csv")) == rows
 
 
