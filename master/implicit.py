@@ -329,15 +329,13 @@ class ImplicitInterface:
             self._advance(t, h / 2, depth + 1)
             self._advance(t + h / 2, h / 2, depth + 1)
             return
-        if self._ar_rows and self._poly is not None:
-            kernels.running_mean_square(self.polynomial_mean_square, w - self._poly,
-                                        PREDICTOR_MEMORY)
         head, keep = self._head, self._history_t.size
-        self._history_t[head] = t + h
-        self._history_w[head] = w
+        poly = self._poly
+        kernels.accept(self._history_t, self._history_w, head, t + h, w, self._scale,
+                       w if poly is None else poly, self.polynomial_mean_square,
+                       PREDICTOR_MEMORY, bool(self._ar_rows) and poly is not None)
         self._head = (head + 1) % keep
         self._kept = min(self._kept + 1, keep)
-        np.maximum(self._scale, np.abs(w), out=self._scale)
 
     def _solve(self, states, t: float, h: float) -> tuple[bool, np.ndarray, np.ndarray]:
         """Newton on the lagged inputs at t + h; the components end at the last trial.  A
@@ -459,19 +457,14 @@ class ImplicitInterface:
         if not self._kept:
             self._poly = None
             return self.exchange.values[self._src].copy()
-        times, nodes, rows = self._history_t, self._history_w, self._rows[self._head]
-        if self.predictor_order == 1 and self._kept >= 2:
-            (t0, t1), (w0, w1) = times[rows[2]], nodes[rows[2]]
-            poly = w1 + (w1 - w0) * (t_end - t1) / (t1 - t0)
-        else:
-            m = min(self.predictor_order + 1, self._kept)
-            poly = kernels.lagrange(times, nodes, rows[m], t_end)
-        self._poly = poly
-        if not self._ar_rows or self._kept < self._ar_rows:
-            return poly
-        return kernels.linear_prediction(times, nodes, rows[self._ar_rows], t_end,
-                                         self.ar_order, self.ar_ridge, self._prior, poly,
-                                         self.polynomial_mean_square, self.ar_clip)
+        rows = self._rows[self._head]
+        ar = (rows[self._ar_rows] if self._ar_rows and self._kept >= self._ar_rows
+              else _NO_ROWS)
+        w, self._poly = kernels.prediction(
+            self._history_t, self._history_w, rows[min(self.predictor_order + 1, self._kept)],
+            ar, t_end, self.ar_order, self.ar_ridge, self._prior,
+            self.polynomial_mean_square, self.ar_clip)
+        return w
 
     def _tol(self, w: np.ndarray) -> np.ndarray:
         """The tolerances of the lagged inputs at ``w`` (the class docstring's rtol rule)."""
@@ -577,6 +570,8 @@ class ImplicitInterface:
 
 #: Broyden updates of the kept inverse after which it is computed again from the Jacobian
 INVERSE_REFRESH = 64
+#: no rows: the autoregressive predictor not (yet) in use
+_NO_ROWS = np.zeros(0, dtype=np.int64)
 #: weight of the past in the polynomial predictor's running squared error (about the last
 #: ten steps count)
 PREDICTOR_MEMORY = 0.9

@@ -256,8 +256,31 @@ def linear_prediction(times, nodes, rows, t_end, order, ridge, prior, fallback,
 
 
 @kernel
-def running_mean_square(mean_square, error, memory):
-    """``mean_square`` <- memory mean_square + (1 - memory) error**2, in place (the
-    predictor's running squared error per lagged input)."""
-    mean_square *= memory
-    mean_square += (1.0 - memory) * error * error
+def prediction(times, nodes, poly_rows, ar_rows, t_end, order, ridge, prior, mean_square,
+               clip):
+    """The predictor in one call: the polynomial extrapolation through the rows
+    ``poly_rows`` (:func:`lagrange`) and, unless ``ar_rows`` is empty, the linear prediction
+    from the rows ``ar_rows`` within ``clip`` running RMS errors of it
+    (:func:`linear_prediction`).  Returns (the prediction, the polynomial's)."""
+    poly = lagrange(times, nodes, poly_rows, t_end)
+    if ar_rows.shape[0] == 0:
+        return poly.copy(), poly
+    return (linear_prediction(times, nodes, ar_rows, t_end, order, ridge, prior, poly,
+                              mean_square, clip), poly)
+
+
+@kernel
+def accept(history_t, history_w, head, t_end, w, scale, poly, mean_square, memory, track):
+    """The bookkeeping of an accepted step in one call: row ``head`` of the history ring
+    (``t_end`` [s], ``w``), the largest magnitudes so far ``scale`` and, with ``track``,
+    the polynomial predictor's running squared error, memory mean_square + (1 - memory)
+    (w - ``poly``)**2, all in place."""
+    history_t[head] = t_end
+    for i in range(w.shape[0]):
+        history_w[head, i] = w[i]
+        a = abs(w[i])
+        if a > scale[i]:
+            scale[i] = a
+        if track:
+            e = w[i] - poly[i]
+            mean_square[i] = memory * mean_square[i] + (1.0 - memory) * e * e

@@ -485,7 +485,13 @@ def _kernel_cases(rng):
                               np.roll(np.arange(24), 5), 19e-3, 6, 1e-8,
                               np.array([3.0, -3.0, 1.0, 0.0, 0.0, 0.0]), rng.normal(size=n),
                               np.abs(rng.normal(size=n)), 3.0),
-        "running_mean_square": (np.abs(rng.normal(size=n)), rng.normal(size=n), 0.9),
+        "prediction": (np.arange(24) * 1e-3, rng.normal(size=(24, n)),
+                       np.array([21, 22, 23]), np.roll(np.arange(24), 5), 24e-3, 6, 1e-8,
+                       np.array([3.0, -3.0, 1.0, 0.0, 0.0, 0.0]),
+                       np.abs(rng.normal(size=n)), 3.0),
+        "accept": (np.zeros(4), np.zeros((4, n)), 2, 1.5e-3, rng.normal(size=n),
+                   np.abs(rng.normal(size=n)), rng.normal(size=n),
+                   np.abs(rng.normal(size=n)), 0.9, True),
     }
 
 
