@@ -179,6 +179,11 @@ class ModelSlave(FastRealAccess, Fmi2Slave):
         self._begun = False            # the model's discrete state has its start point
 
     # -- registration ------------------------------------------------------------------
+    def _set_parameter(self, name: str, value) -> None:
+        """Set one parameter's value: a new dict, never the old one changed in place, so
+        that an FMU state holds the parameters by reference (``_get_fmu_state``)."""
+        self._pvals = {**self._pvals, name: value}
+
     def _register_parameter(self, spec: Parameter) -> None:
         self._pspecs[spec.name] = spec
         self._pvals[spec.name] = spec.default
@@ -189,7 +194,7 @@ class ModelSlave(FastRealAccess, Fmi2Slave):
                   variability=Fmi2Variability.fixed, initial=Fmi2Initial.exact,
                   description=desc,
                   getter=lambda n=spec.name: self._pvals[n],
-                  setter=lambda v, n=spec.name: self._pvals.__setitem__(n, v))
+                  setter=lambda v, n=spec.name: self._set_parameter(n, v))
         self.register_variable(var)
         if spec.kind in ("real", "integer"):
             self._units[var.value_reference] = check_unit(spec.unit, spec.name)
@@ -251,7 +256,7 @@ class ModelSlave(FastRealAccess, Fmi2Slave):
         except ParameterError as err:
             self.log(str(err), Fmi2Status.error)
             raise
-        self._pvals.update(values)
+        self._pvals = {**self._pvals, **values}      # a new dict (``_set_parameter``)
         self._model = model
         self._step_rule = METHODS.get(values["solver.method"])
         # the whole integration of a doStep in one kernel call where the model hands its
@@ -542,8 +547,10 @@ class ModelSlave(FastRealAccess, Fmi2Slave):
         parameters, inputs, outputs, continuous state, time [s], outputs-stale flag, inputs
         of the last good point, input history, the model's discrete state, whether it has
         its start point, the Rosenbrock-W Jacobian.  The arrays are copies: ``_u`` is set
-        in place by fmi2SetReal."""
-        return (dict(self._pvals), self._u.copy(), self._y.copy(), self._x.copy(), self._t,
+        in place by fmi2SetReal; the parameters' dict is shared, for it is never changed in
+        place (``_set_parameter``: a state restores the parameters it was saved with without
+        copying ~100 entries on every step of an implicit solve)."""
+        return (self._pvals, self._u.copy(), self._y.copy(), self._x.copy(), self._t,
                 self._dirty, self._u_good.copy(),
                 None if self._history is None else self._history.get_state(),
                 None if self._model is None else self._model.discrete_state(),
@@ -551,9 +558,9 @@ class ModelSlave(FastRealAccess, Fmi2Slave):
 
     def _set_fmu_state(self, state: tuple) -> None:
         """Restore a state of ``_get_fmu_state`` (its arrays copied again: the state may be
-        restored once more)."""
+        restored once more; the parameters' dict shared, never changed in place)."""
         pvals, u, y, x, t, dirty, u_good, history, discrete, begun, jac = state
-        self._pvals = dict(pvals)
+        self._pvals = pvals
         self._u, self._y, self._x, self._u_good = u.copy(), y.copy(), x.copy(), u_good.copy()
         self._t, self._dirty = t, dirty
         # the diagnostics counters keep counting across a restore: they measure work done
