@@ -65,6 +65,10 @@ def model_class(fmu: str):
     return getattr(importlib.import_module(f"railcosim.fmus.{spec.module}"), spec.model_class)
 
 
+#: communication points whose states the reference run's loop copies into contiguous rows
+#: at a time (a column of the solution is strided: every model would copy its slice)
+CHUNK = 1024
+
 #: the models of an assembly up to which :meth:`Assembly.evaluation_order` tries every order
 ORDER_SEARCH_MAX = 6
 
@@ -554,7 +558,7 @@ class _LeanPlan:
         self.slices = list(asm.slices)
         self.states = [(i, sl) for i, sl in enumerate(asm.slices) if sl.stop > sl.start]
         self.deps = [_feedthrough(m) for m in asm.models]
-        self.rhs_program = self._program(asm, incoming, steps, asm.order)
+        self.rhs_program = self._program(asm, incoming, steps, asm.order, select_last=True)
         self.full_program = self._program(asm, incoming, steps + finals, [])
         # the models with a discrete state (their own end_step) and the evaluations their
         # settled inputs need
@@ -563,7 +567,7 @@ class _LeanPlan:
         self.step_program = self._program(
             asm, incoming, [steps[q] for q in _needed(incoming, [i for i, _ in steps],
                                                       self.stepping)],
-            self.stepping)
+            self.stepping, select_last=True)
         self.run_rhs = self._compiled(self.rhs_program, rhs=True)
         self.run_full = self._compiled(self.full_program, rhs=False)
         self.run_step = self._compiled(self.step_program, rhs=False)
@@ -608,9 +612,14 @@ class _LeanPlan:
         exec(compile("\n".join(lines), "<monolithic program>", "exec"), names)
         return names["run"]
 
-    def _program(self, asm: Assembly, incoming, evaluations: list, tail: list[int]):
+    def _program(self, asm: Assembly, incoming, evaluations: list, tail: list[int],
+                 select_last: bool = False):
         """The program of ``evaluations`` ((model, mask of its inputs settled there), in
-        order), then the links into the models of ``tail``."""
+        order), then the links into the models of ``tail``.  With ``select_last`` (a program
+        whose outputs no one reads but its links: the right-hand side's, the discrete
+        states'), a model's last evaluation also asks only for the outputs read from it
+        where the model has its own ``Model.selected_outputs`` (the bogie's wheel forces
+        for the track, without the sliding mean of Y/Q that no link reads)."""
         settled = [~(self.deps[i] & ~ok).any(axis=1) for i, ok in evaluations]
         evaluations = [i for i, _ in evaluations]
         evaluated: dict[int, int] = {}          # model -> position of its latest evaluation
@@ -639,7 +648,8 @@ class _LeanPlan:
         # until a later evaluation's), and the links read their positions in them
         partial = [bool(evaluate) and type(asm.models[i]).selected_outputs
                    is not Model.selected_outputs
-                   and any(j == i and later for j, later, _ in entries[pos + 1:])
+                   and (select_last
+                        or any(j == i and later for j, later, _ in entries[pos + 1:]))
                    for pos, (i, _, evaluate) in enumerate(entries)]
         for k, (i, links, evaluate) in enumerate(entries):
             kept = []
@@ -866,9 +876,12 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
     stop_reason = None
     row = np.empty(len(signals))
     advance = asm.frozen_end_step()
+    rows = None
     try:
         for j, t in enumerate(sol.t):
-            x = sol.y[:, j]
+            if j % CHUNK == 0:      # the states as contiguous rows, a chunk at a time
+                rows = np.ascontiguousarray(sol.y[:, j:j + CHUNK].T)
+            x = rows[j % CHUNK]
             if j not in recorded:   # the discrete states need their models' inputs only
                 advance(t, x)
                 continue

@@ -198,11 +198,11 @@ def test_one_kernel_call_per_derivative(monkeypatch):
 def test_outputs_are_one_kernel_call_and_end_step_reuses_them(monkeypatch):
     """``outputs`` is one call of ``kernels.bogie_outputs`` (no contact evaluated beside
     it); ``end_step`` at the outputs' point evaluates nothing, elsewhere one
-    ``kernels.bogie_y_over_q``; either way the sliding mean gets the same sample (the
-    outputs after it bitwise equal)."""
+    ``kernels.bogie_end_step`` (Y/Q, the distance and the sliding mean's update); either
+    way the sliding mean gets the same sample (the outputs after it bitwise equal)."""
     from railcosim.fmus.bogie import contact_forces
     from railcosim.fmus.bogie import model as bogie_model
-    counts = {"bogie_outputs": 0, "bogie_rates": 0, "bogie_y_over_q": 0}
+    counts = {"bogie_outputs": 0, "bogie_rates": 0, "bogie_end_step": 0}
     for fname in counts:
         original = getattr(bogie_model, fname)
 
@@ -223,9 +223,9 @@ def test_outputs_are_one_kernel_call_and_end_step_reuses_them(monkeypatch):
                 counts[key] = 0
             a.outputs(tk, x, u)
             a.end_step(tk, x, u)
-            assert counts == {"bogie_outputs": 1, "bogie_rates": 0, "bogie_y_over_q": 0}
+            assert counts == {"bogie_outputs": 1, "bogie_rates": 0, "bogie_end_step": 0}
             b.end_step(tk, x, u)                 # its last outputs were 0.5 ms earlier
-            assert counts["bogie_y_over_q"] == 1 and counts["bogie_outputs"] == 1
+            assert counts["bogie_end_step"] == 1 and counts["bogie_outputs"] == 1
             ya, yb = a.outputs(tk + 5e-4, x, u), b.outputs(tk + 5e-4, x, u)
             np.testing.assert_array_equal(ya, yb)
             # the derivatives at the outputs' point are the outputs' rates, not evaluated

@@ -69,9 +69,9 @@ class _Counted:
             model.selected_outputs = self._wrap_selected(name, model, model.selected_outputs)
 
     def _wrap(self, name, outputs):
-        def counted(t, x, u):
+        def counted(t, x, u, *options):
             self.calls[name] += 1
-            return outputs(t, x, u)
+            return outputs(t, x, u, *options)
         return counted
 
     def _wrap_selected(self, name, model, selected_outputs):
@@ -114,7 +114,9 @@ def test_the_default_scenario_evaluates_the_track_once_per_right_hand_side():
     """The bogie's motion settles the track's rails, the rails its forces: bogie, track,
     bogie (the track's outputs at the final forces only when every output is asked for);
     the first bogie evaluation gives only its speed and position (``selected_outputs``,
-    without the contact), the one at the settled rails every output."""
+    without the contact), the one at the settled rails in the right-hand side the outputs
+    the track reads (its wheel forces: ``selected_outputs`` without the sliding mean of
+    Y/Q), in ``inputs_outputs`` every output."""
     asm = _default()
     rng = np.random.default_rng(0)
     x = asm.initial_state() + 1e-5 * rng.standard_normal(asm.n_states)
@@ -122,10 +124,16 @@ def test_the_default_scenario_evaluates_the_track_once_per_right_hand_side():
     d = asm.rhs(0.2, x)
     assert counted.calls == {"bogie": 1, "track": 1}
     motion = ["vehicle.speed", "vehicle.position"]
-    assert counted.selected == {"bogie": [motion], "track": []}
+    bogie, track = asm.names.index("bogie"), asm.names.index("track")
+    bogie_model = asm.models[bogie]
+    read = sorted({int(k) for d_, _, s_, ib in asm.links if (d_, s_) == (track, bogie)
+                   for k in ib})
+    forces = [bogie_model.output_specs[k].name for k in read]
+    assert "axle1.left.force_vertical" in forces and "y_over_q_mean" not in str(forces)
+    assert counted.selected == {"bogie": [motion, forces], "track": []}
     us, ys = asm.inputs_outputs(0.2, x)
     assert counted.calls == {"bogie": 2, "track": 3}
-    assert counted.selected == {"bogie": [motion, motion], "track": []}
+    assert counted.selected == {"bogie": [motion, forces, motion], "track": []}
     # the right-hand side is the models' derivatives at the settled inputs, and every
     # output is that of the model at its settled inputs
     expected = np.concatenate([m.derivatives(0.2, x[sl], u)
@@ -154,8 +162,12 @@ def test_the_bogies_selected_outputs_are_its_outputs(model, params):
     motion = np.array([bogie.output_index("vehicle.position"),
                        bogie.output_index("vehicle.speed")])
     mixed = np.array([bogie.output_index("vehicle.speed"), 3, 17])
+    # without the sliding mean (the wheel forces), and with it (a mean, the derailment flag)
+    forces = np.array([k for k, v in enumerate(bogie.output_specs) if "force" in v.name])
+    means = np.array([bogie.output_index("derailment"), 2] + [
+        k for k, v in enumerate(bogie.output_specs) if v.name.endswith("y_over_q_mean")])
     for t in (0.0, 0.37, 2.9):
-        for idx in (motion, mixed, motion[:1]):
+        for idx in (motion, mixed, motion[:1], forces, means):
             assert np.array_equal(bogie.selected_outputs(t, x, u, idx),
                                   bogie.outputs(t, x, u)[idx])
     assert bogie.selected_outputs(0.37, x, u, motion)[1] == (12.5 if params else bogie.speed)

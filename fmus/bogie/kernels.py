@@ -45,7 +45,7 @@ import numpy as np
 from ..common.adhesion import curtius_kniffler
 from ..common.contact import point_contact_data, table_interval
 from ..common.creep import creep_force
-from ..common.criteria import sliding_mean_with
+from ..common.criteria import sliding_mean_with, sliding_update
 from ..common.kernels import kernel
 from ..common.units import GRAVITY
 
@@ -547,9 +547,13 @@ OR_FIELDS = ("nadal", "unloaded", "r0", "macro_creepage", "mean_length")
 
 @kernel
 def bogie_outputs(t, x, u, mi, mr, ci, cr, tables, work, oi, orr, mean_s, mean_a, mean_v,
-                  mean_first, mean_position, result, y):
+                  mean_first, mean_position, result, y, with_mean):
     """Every output of the bogie at (t [s], x, u) into ``y``, in one call; returns the
     rates [velocities, accelerations] of :func:`bogie_rates` (computed on the way).
+    Without ``with_mean`` the sliding mean of Y/Q is not evaluated (its copy of the buffer
+    is most of what the outputs cost beyond the rates): the means read 0, the largest Nadal
+    ratio 0 and the derailment flag the unloaded wheel's alone, for a caller that reads
+    none of those outputs (``BogieModel.selected_outputs``).
 
     The contact of :func:`bogie_rates` (left in ``work``) gives the diagnostics of every
     wheel (:func:`contact_diagnostics` into ``result``, (len(RESULT_ROWS), n_wheels), kept
@@ -573,11 +577,12 @@ def bogie_outputs(t, x, u, mi, mr, ci, cr, tables, work, oi, orr, mean_s, mean_a
     unloaded = contact_diagnostics(forces, spin_torque, diag, cr[N_CR:N_CR + nwh], nadal,
                                    orr[1], result)
     # the sliding mean of Y/Q with the present point as its newest sample (not accepted)
-    n = mean_s.shape[0]
-    distance = mean_s[n - 1] + abs(position - mean_position) if n else 0.0
-    mean = np.empty(nwh)
-    sliding_mean_with(mean_s, mean_a, mean_v, mean_first, orr[4], distance,
-                      result[Y_OVER_Q_ROW], mean)
+    mean = np.zeros(nwh)
+    if with_mean:
+        n = mean_s.shape[0]
+        distance = mean_s[n - 1] + abs(position - mean_position) if n else 0.0
+        sliding_mean_with(mean_s, mean_a, mean_v, mean_first, orr[4], distance,
+                          result[Y_OVER_Q_ROW], mean)
     ratio = mean / nadal
     derailed = unloaded
     for w in range(nwh):
@@ -616,6 +621,21 @@ def bogie_outputs(t, x, u, mi, mr, ci, cr, tables, work, oi, orr, mean_s, mean_a
     for k in range(n_out):
         y[k] = source[oi[k]]
     return rates
+
+
+@kernel
+def bogie_end_step(t, x, u, mi, mr, ci, cr, tables, work, out, s, a, v, s_first, length,
+                   newest, newest_position):
+    """``BogieModel.end_step`` at a point the outputs were not evaluated at, in one call:
+    every wheel's Y/Q into ``out`` (:func:`bogie_y_over_q`), the track distance run there
+    (``newest`` [m], the distance of the sliding mean's newest sample, plus |position -
+    ``newest_position``| [m]; 0 for the first sample, ``s`` empty) and the sliding mean's
+    buffer (s, a, v, s_first) after that sample (``criteria.sliding_update``, averaging
+    ``length`` [m]).  Returns (the bogie centre's track position [m], s, a, v, s_first)."""
+    position = bogie_y_over_q(t, x, u, mi, mr, ci, cr, tables, work, out)
+    distance = newest + abs(position - newest_position) if s.shape[0] else 0.0
+    s2, a2, v2, first = sliding_update(s, a, v, s_first, length, distance, out)
+    return position, s2, a2, v2, first
 
 
 @kernel

@@ -64,7 +64,7 @@ from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
 from .interface import RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
 from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, OR_FIELDS, RESULT_ROWS,
-                      Y_OVER_Q_ROW, bogie_derivatives, bogie_outputs, bogie_rates, bogie_y_over_q,
+                      Y_OVER_Q_ROW, bogie_derivatives, bogie_end_step, bogie_outputs, bogie_rates,
                       friction, model_layout, motion, pack, work_size)
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
 from .suspension import FRAME_DOF, WHEELSET_DOF, primary_matrices
@@ -192,6 +192,17 @@ class BogieModel(Model):
         names = [v.name for v in self.output_specs]
         self._motion_picks = {names.index("vehicle.speed"): 0,
                               names.index("vehicle.position"): 2}
+        # the outputs that depend on the sliding mean of Y/Q (the means, the largest Nadal
+        # ratio, the derailment flag): their positions in the gather's source vector are 2,
+        # 3 and the block of the means after the result rows (kernels.bogie_outputs)
+        n_rows, nwh = len(RESULT_ROWS), 2 * nw
+        first_mean = 5 + n_rows * nwh
+        gather = self._oi[:self._n_outputs]
+        self._mean_free = ~((gather == 2) | (gather == 3)
+                            | ((gather >= first_mean) & (gather < first_mean + nwh)))
+        #: ``selected_outputs``' choice per index set (its bytes): the motion rows, or
+        #: whether every output is needed with the sliding mean
+        self._selections: dict[bytes, list | bool] = {}
 
     def _rates(self, t, x, u) -> np.ndarray:
         """[velocities, accelerations] at (t [s], x, u): one call of ``kernels.bogie_rates``,
@@ -573,16 +584,18 @@ class BogieModel(Model):
             return 0.0
         return self._y_over_q_mean.distance + abs(position - self._mean_position)
 
-    def outputs(self, t, x, u):
+    def outputs(self, t, x, u, with_mean: bool = True):
         """Every output at (t [s], x, u): one call of ``kernels.bogie_outputs`` (the rates,
         the contact diagnostics, the sliding mean of Y/Q with the present point as its
-        newest sample, the derailment flag, the traction rows and the output vector)."""
+        newest sample, the derailment flag, the traction rows and the output vector);
+        without ``with_mean`` the outputs that depend on the sliding mean (``_mean_free``
+        false) are not computed (0; ``selected_outputs``)."""
         x = np.ascontiguousarray(x, dtype=float)
         u = np.ascontiguousarray(u, dtype=float)
         y = np.empty(self._n_outputs)
         rates = bogie_outputs(float(t), x, u, *self._kernel_args, self._oi, self._or,
                               *self._y_over_q_mean.buffer, self._mean_position,
-                              self._result, y)
+                              self._result, y, with_mean)
         # the derivatives at this very point need the same rates (the monolithic right-hand
         # side asks for both) and end_step its position and Y/Q: kept, keyed on the exact
         # (t, x, u)
@@ -593,14 +606,23 @@ class BogieModel(Model):
         """The outputs ``indices`` at (t [s], x, u) (``Model.selected_outputs``): when they
         are only ``vehicle.speed`` [m/s] and ``vehicle.position`` [m], from ``kernels.motion``
         alone (the constant speed, or the car body's inputs; the same numbers as
-        :meth:`outputs`, without the contact), else from every output."""
-        picks = self._motion_picks
-        try:
-            rows = [picks[k] for k in indices.tolist()]
-        except KeyError:
-            return self.outputs(t, x, u)[indices]
+        :meth:`outputs`, without the contact); where none depends on the sliding mean of Y/Q
+        (the wheel forces on the rails the track reads, say), from the outputs without it
+        (the same numbers; 2.5 us less with a 2 m mean of 120 samples); else from every
+        output."""
+        key = indices.tobytes()
+        choice = self._selections.get(key)
+        if choice is None:          # decided once per index set (the programs reuse theirs)
+            wanted = indices.tolist()
+            if all(k in self._motion_picks for k in wanted):
+                choice = [self._motion_picks[k] for k in wanted]
+            else:
+                choice = not bool(self._mean_free[indices].all())     # with the mean?
+            self._selections[key] = choice
+        if choice is True or choice is False:
+            return self.outputs(t, x, u, choice)[indices]
         point = motion(float(t), np.ascontiguousarray(u, dtype=float), self._mi, self._mr)
-        return np.array([point[r] for r in rows])
+        return np.array([point[r] for r in choice])
 
     def end_step(self, t, x, u) -> None:
         """Add every wheel's Y/Q at the accepted point (t [s], x, u) to the sliding mean, at
@@ -609,13 +631,19 @@ class BogieModel(Model):
         x = np.ascontiguousarray(x, dtype=float)
         u = np.ascontiguousarray(u, dtype=float)
         last = self._last_point
+        mean = self._y_over_q_mean
         if (last is not None and last[0] == t and last[1] == x.tobytes()
                 and last[2] == u.tobytes()):
             position, y_over_q = last[3], self._result[Y_OVER_Q_ROW]
+            mean.update(self._distance_run(position), y_over_q)
         else:
-            y_over_q = np.empty(2 * self.n_wheelsets)
-            position = float(bogie_y_over_q(float(t), x, u, *self._kernel_args, y_over_q))
-        self._y_over_q_mean.update(self._distance_run(position), y_over_q)
+            # Y/Q, the distance run and the sliding mean's update in one kernel call
+            s, a, v, s_first = mean.buffer
+            position, *buffer = bogie_end_step(
+                float(t), x, u, *self._kernel_args, np.empty(2 * self.n_wheelsets), s, a, v,
+                s_first, mean.length, mean.distance, self._mean_position)
+            mean.buffer = tuple(buffer)
+            position = float(position)
         self._mean_position = position
 
     def discrete_state(self) -> dict:
