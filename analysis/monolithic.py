@@ -589,6 +589,14 @@ class _LeanPlan:
             names[f"D{i}"], names[f"S{i}"] = self.defaults[i], self.slices[i]
             lines.append(f"    m{i} = models[{i}]; x{i} = x[S{i}]; u{i} = D{i}.copy()")
         evaluated = set()
+        # in a right-hand side, a model whose last entry evaluates selected outputs at its
+        # final inputs and that gives them with its derivatives from one evaluation
+        # (its own Model.outputs_and_derivatives) is asked for both at once
+        last = {i: k for k, (i, *_) in enumerate(program)}
+        both = {i for i, k in last.items() if rhs and i in with_states
+                and program[k][4] is not True and program[k][4] is not False
+                and type(self.models[i]).outputs_and_derivatives
+                is not Model.outputs_and_derivatives}
         for k, (i, _, links, driven, evaluate) in enumerate(program):
             for j, (ia, s, ib) in enumerate(links):
                 names[f"A{k}_{j}"], names[f"B{k}_{j}"] = ia, ib
@@ -599,11 +607,16 @@ class _LeanPlan:
                 lines.append(f"    y{i} = m{i}.outputs(t, x{i}, u{i})")
             elif evaluate is not False:     # the outputs read from it (:meth:`_program`)
                 names[f"P{k}"] = evaluate
-                lines.append(f"    y{i} = m{i}.selected_outputs(t, x{i}, u{i}, P{k})")
+                if i in both and k == last[i]:
+                    lines.append(f"    y{i}, dx{i} = m{i}.outputs_and_derivatives("
+                                 f"t, x{i}, u{i}, P{k})")
+                else:
+                    lines.append(f"    y{i} = m{i}.selected_outputs(t, x{i}, u{i}, P{k})")
             if evaluate is not False:
                 evaluated.add(i)
         if rhs:
-            parts = "".join(f"m{i}.derivatives(t, x{i}, u{i}), " for i in with_states)
+            parts = "".join(f"dx{i}, " if i in both else f"m{i}.derivatives(t, x{i}, u{i}), "
+                            for i in with_states)
             lines.append(f"    return concatenate(({parts}))" if parts else "    return empty(0)")
         else:
             lines.append("    return [" + ", ".join(f"u{i}" for i in range(n)) + "], ["
@@ -823,7 +836,9 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
     import time as _time
     from pathlib import Path
 
-    from scipy.integrate import solve_ivp
+    from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
+
+    SOLVERS = {"DOP853": DOP853, "Radau": Radau, "BDF": BDF, "LSODA": LSODA, "RK45": RK45}
 
     from railcosim.master.recorder import CsvRecorder
     from railcosim.master.run import RunResult
@@ -868,46 +883,70 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
     options = {}
     if method in IMPLICIT_METHODS and jacobian == "assembly":
         options["jac"] = lambda t, y: asm.jacobian(y, t)
-    sol = solve_ivp(asm.frozen_rhs(), (s.start_time, s.stop_time), x0, method=method,
-                    t_eval=t_eval, rtol=rtol, atol=atol, max_step=max_step, **options)
+    # the solver stepped here rather than by solve_ivp (the same steps and, at every
+    # communication point, the same dense output, so the same numbers): each step's
+    # points are recorded as it is taken, so that memory stays flat however long the run,
+    # and a stop condition ends the integration itself
+    solver = SOLVERS[method](asm.frozen_rhs(), float(s.start_time), x0, float(s.stop_time),
+                             vectorized=False, rtol=rtol, atol=atol, max_step=max_step,
+                             **options)
     stops = [(f"{c}.{v} {op} {val:g}", index[c], asm.models[index[c]].output_index(v),
               COMPARISONS[op], val) for c, v, op, val in map(parse_condition, s.stop_when)]
     recorder = CsvRecorder(out_dir / "results.csv", [f"{c}.{v}" for c, v in signals], units)
-    stop_reason = None
+    stop_reason, status, message = None, None, ""
     row = np.empty(len(signals))
     advance = asm.frozen_end_step()
-    rows = None
+    j, done, solver_cpu = 0, None, 0.0       # the next point, the last one done [s]
     try:
-        for j, t in enumerate(sol.t):
-            if j % CHUNK == 0:      # the states as contiguous rows, a chunk at a time
-                rows = np.ascontiguousarray(sol.y[:, j:j + CHUNK].T)
-            x = rows[j % CHUNK]
-            if j not in recorded:   # the discrete states need their models' inputs only
-                advance(t, x)
-                continue
-            us, ys = asm.inputs_outputs(t, x)
-            for m, sl, u in zip(asm.models, asm.slices, us):
-                m.end_step(t, x[sl], u)
-            for i, pos, idx in picks:
-                row[pos] = ys[i][idx]
-            recorder.record(t, row)
-            for text, i, k, op, val in stops:
-                if op(ys[i][k], val):
-                    stop_reason = f"stopped at t = {t:.6g} s: {text}"
-            if stop_reason:
+        while status is None and stop_reason is None:
+            c0 = _time.process_time()
+            message = solver.step()
+            if solver.status == "failed":
+                solver_cpu += _time.process_time() - c0
+                status = -1
                 break
+            if solver.status == "finished":
+                status = 0
+            # the points up to the step's end, as solve_ivp takes them (t_eval <= t)
+            j_new = int(np.searchsorted(t_eval, solver.t, side="right"))
+            if j_new == j:
+                solver_cpu += _time.process_time() - c0
+                continue
+            times = t_eval[j:j_new]
+            states = np.ascontiguousarray(solver.dense_output()(times).T)
+            solver_cpu += _time.process_time() - c0
+            for k, t in enumerate(times):
+                x = states[k]
+                done = t
+                if j + k not in recorded:   # the discrete states need their models' inputs
+                    advance(t, x)
+                    continue
+                us, ys = asm.inputs_outputs(t, x)
+                for m, sl, u in zip(asm.models, asm.slices, us):
+                    m.end_step(t, x[sl], u)
+                for i, pos, idx in picks:
+                    row[pos] = ys[i][idx]
+                recorder.record(t, row)
+                for text, i, k_out, op, val in stops:
+                    if op(ys[i][k_out], val):
+                        stop_reason = f"stopped at t = {t:.6g} s: {text}"
+                if stop_reason:
+                    break
+            j = j_new
     finally:
         recorder.close()
     wall = _time.perf_counter() - wall0
-    done = sol.t[-1] - s.start_time if len(sol.t) else 0.0
-    error = None if sol.success else f"monolithic: {method} failed: {sol.message}"
+    done = 0.0 if done is None else float(done) - s.start_time
+    success = status != -1
+    error = None if success else f"monolithic: {method} failed: {message}"
     bound = {f"{b.target}.{b.parameter}": {
         "value": asm.model(b.source).calculated_parameters()[b.calculated],
         "unit": next(v.unit for v in asm.model(b.source).calculated_parameter_specs()
                      if v.name == b.calculated),
         "source": f"{b.source}.{b.calculated}"} for b in asm.bindings}
-    stats = {"rhs_calls": int(sol.nfev), "jacobians": int(sol.njev),
-             "lu_decompositions": int(sol.nlu), "rhs_total": asm.rhs_calls,
-             "method": method, "rtol": rtol, "atol": atol, "max_step": max_step}
-    return RunResult(out_dir / "results.csv", sol.success, error, int(round(done / s.step)),
+    stats = {"rhs_calls": int(solver.nfev), "jacobians": int(solver.njev),
+             "lu_decompositions": int(solver.nlu), "rhs_total": asm.rhs_calls,
+             "method": method, "rtol": rtol, "atol": atol, "max_step": max_step,
+             "solver_cpu_s": solver_cpu}
+    return RunResult(out_dir / "results.csv", success, error, int(round(done / s.step)),
                      done, wall, s, {}, stop_reason, stats, bound_parameters=bound)

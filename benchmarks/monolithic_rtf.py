@@ -165,8 +165,13 @@ def run_case(stop: float, repeat: int, options: dict | None = None) -> dict:
         n_rhs = stats.get("rhs_total", stats["rhs_calls"])
         out.update(run_cpu=cpu, rtf=stop / cpu, rhs_calls=n_rhs, rhs_per_s=n_rhs / stop,
                    us_per_rhs=1e6 * cpu / n_rhs)
-        if len(solves.spent) == repeat:
+        # the solver's own share: its steps and dense output as simulate_monolithic clocks
+        # them where it steps the solver itself (it streams every step's points), else
+        # solve_ivp's calls (an older checkout)
+        solve = stats.get("solver_cpu_s")
+        if solve is None and len(solves.spent) == repeat:
             solve = statistics.median(solves.spent)
+        if solve is not None:
             out.update(us_solve=1e6 * solve / n_rhs, us_after_solve=1e6 * (cpu - solve) / n_rhs)
         timer = _Timed(_classes(scenario()))
         try:

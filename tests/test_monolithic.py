@@ -64,14 +64,24 @@ class _Counted:
     def __init__(self, asm: Assembly):
         self.calls = {n: 0 for n in asm.names}
         self.selected = {n: [] for n in asm.names}
+        #: per component, the output names of each ``outputs_and_derivatives`` call
+        self.both = {n: [] for n in asm.names}
         for name, model in zip(asm.names, asm.models):
             model.outputs = self._wrap(name, model.outputs)
             model.selected_outputs = self._wrap_selected(name, model, model.selected_outputs)
+            model.outputs_and_derivatives = self._wrap_both(name, model,
+                                                            model.outputs_and_derivatives)
 
     def _wrap(self, name, outputs):
         def counted(t, x, u, *options):
             self.calls[name] += 1
             return outputs(t, x, u, *options)
+        return counted
+
+    def _wrap_both(self, name, model, outputs_and_derivatives):
+        def counted(t, x, u, indices):
+            self.both[name].append([model.output_specs[k].name for k in indices])
+            return outputs_and_derivatives(t, x, u, indices)
         return counted
 
     def _wrap_selected(self, name, model, selected_outputs):
@@ -115,14 +125,15 @@ def test_the_default_scenario_evaluates_the_track_once_per_right_hand_side():
     bogie (the track's outputs at the final forces only when every output is asked for);
     the first bogie evaluation gives only its speed and position (``selected_outputs``,
     without the contact), the one at the settled rails in the right-hand side the outputs
-    the track reads (its wheel forces: ``selected_outputs`` without the sliding mean of
-    Y/Q), in ``inputs_outputs`` every output."""
+    the track reads (its wheel forces, without the sliding mean of Y/Q) with its
+    derivatives from the same evaluation (``outputs_and_derivatives``), in
+    ``inputs_outputs`` every output."""
     asm = _default()
     rng = np.random.default_rng(0)
     x = asm.initial_state() + 1e-5 * rng.standard_normal(asm.n_states)
     counted = _Counted(asm)
     d = asm.rhs(0.2, x)
-    assert counted.calls == {"bogie": 1, "track": 1}
+    assert counted.calls == {"bogie": 0, "track": 1}   # the bogie's contact: in ``both``
     motion = ["vehicle.speed", "vehicle.position"]
     bogie, track = asm.names.index("bogie"), asm.names.index("track")
     bogie_model = asm.models[bogie]
@@ -130,10 +141,11 @@ def test_the_default_scenario_evaluates_the_track_once_per_right_hand_side():
                    for k in ib})
     forces = [bogie_model.output_specs[k].name for k in read]
     assert "axle1.left.force_vertical" in forces and "y_over_q_mean" not in str(forces)
-    assert counted.selected == {"bogie": [motion, forces], "track": []}
+    assert counted.selected == {"bogie": [motion], "track": []}
+    assert counted.both == {"bogie": [forces], "track": []}
     us, ys = asm.inputs_outputs(0.2, x)
-    assert counted.calls == {"bogie": 2, "track": 3}
-    assert counted.selected == {"bogie": [motion, forces, motion], "track": []}
+    assert counted.calls == {"bogie": 1, "track": 3}
+    assert counted.selected == {"bogie": [motion, motion], "track": []}
     # the right-hand side is the models' derivatives at the settled inputs, and every
     # output is that of the model at its settled inputs
     expected = np.concatenate([m.derivatives(0.2, x[sl], u)
@@ -170,6 +182,9 @@ def test_the_bogies_selected_outputs_are_its_outputs(model, params):
         for idx in (motion, mixed, motion[:1], forces, means):
             assert np.array_equal(bogie.selected_outputs(t, x, u, idx),
                                   bogie.outputs(t, x, u)[idx])
+            y, dx = bogie.outputs_and_derivatives(t, x, u, idx)     # one evaluation
+            assert np.array_equal(y, bogie.outputs(t, x, u)[idx])
+            assert np.array_equal(dx, type(bogie)(params).derivatives(t, x, u))
     assert bogie.selected_outputs(0.37, x, u, motion)[1] == (12.5 if params else bogie.speed)
     track = _default().model("track")
     xt, ut = track.initial_state(), track.default_inputs()

@@ -602,6 +602,21 @@ class BogieModel(Model):
         self._last_point = (t, x.tobytes(), u.tobytes(), float(self._kernel_work[-2]), rates)
         return y
 
+    def _selection(self, indices) -> list | bool:
+        """How to compute the outputs ``indices``: the rows of ``kernels.motion`` (a list),
+        or every output with (True) or without (False) the sliding mean of Y/Q; decided
+        once per index set (the monolithic programs reuse theirs)."""
+        key = indices.tobytes()
+        choice = self._selections.get(key)
+        if choice is None:
+            wanted = indices.tolist()
+            if all(k in self._motion_picks for k in wanted):
+                choice = [self._motion_picks[k] for k in wanted]
+            else:
+                choice = not bool(self._mean_free[indices].all())     # with the mean?
+            self._selections[key] = choice
+        return choice
+
     def selected_outputs(self, t, x, u, indices):
         """The outputs ``indices`` at (t [s], x, u) (``Model.selected_outputs``): when they
         are only ``vehicle.speed`` [m/s] and ``vehicle.position`` [m], from ``kernels.motion``
@@ -610,19 +625,29 @@ class BogieModel(Model):
         (the wheel forces on the rails the track reads, say), from the outputs without it
         (the same numbers; 2.5 us less with a 2 m mean of 120 samples); else from every
         output."""
-        key = indices.tobytes()
-        choice = self._selections.get(key)
-        if choice is None:          # decided once per index set (the programs reuse theirs)
-            wanted = indices.tolist()
-            if all(k in self._motion_picks for k in wanted):
-                choice = [self._motion_picks[k] for k in wanted]
-            else:
-                choice = not bool(self._mean_free[indices].all())     # with the mean?
-            self._selections[key] = choice
+        choice = self._selection(indices)
         if choice is True or choice is False:
             return self.outputs(t, x, u, choice)[indices]
         point = motion(float(t), np.ascontiguousarray(u, dtype=float), self._mi, self._mr)
         return np.array([point[r] for r in choice])
+
+    def outputs_and_derivatives(self, t, x, u, indices):
+        """``Model.outputs_and_derivatives``: the outputs ``indices`` and the derivatives
+        from one call of ``kernels.bogie_outputs`` (its rates are the derivatives; without
+        the sliding mean of Y/Q where no output asked for depends on it), where
+        ``selected_outputs`` then ``derivatives`` would key the rates on the exact point
+        to hand them on; the motion alone from ``kernels.motion``."""
+        choice = self._selection(indices)
+        if choice is True or choice is False:
+            x = np.ascontiguousarray(x, dtype=float)
+            u = np.ascontiguousarray(u, dtype=float)
+            y = np.empty(self._n_outputs)
+            rates = bogie_outputs(float(t), x, u, *self._kernel_args, self._oi, self._or,
+                                  *self._y_over_q_mean.buffer, self._mean_position,
+                                  self._result, y, choice)
+            self._last_point = None      # the result rows are this point's, not keyed
+            return y[indices], rates
+        return self.selected_outputs(t, x, u, indices), self.derivatives(t, x, u)
 
     def end_step(self, t, x, u) -> None:
         """Add every wheel's Y/Q at the accepted point (t [s], x, u) to the sliding mean, at

@@ -393,6 +393,14 @@ class Model:
         not settled yet, for the outputs another model reads from it."""
         return self.outputs(t, x, u)[indices]
 
+    def outputs_and_derivatives(self, t: float, x: np.ndarray, u: np.ndarray,
+                                indices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(selected_outputs(t, x, u, indices), derivatives(t, x, u))``, the same numbers:
+        what the monolithic right-hand side asks of a model whose last evaluation is at its
+        final inputs.  A model overrides it where one evaluation gives both (the bogie's
+        contact serves its wheel forces and its accelerations)."""
+        return self.selected_outputs(t, x, u, indices), self.derivatives(t, x, u)
+
     # -- discrete state ------------------------------------------------------------------
     def end_step(self, t: float, x: np.ndarray, u: np.ndarray) -> None:
         """Advance the model's discrete state (e.g. the buffer of a sliding mean over track,
