@@ -176,10 +176,13 @@ def test_the_bogies_selected_outputs_are_its_outputs(model, params):
     mixed = np.array([bogie.output_index("vehicle.speed"), 3, 17])
     # without the sliding mean (the wheel forces), and with it (a mean, the derailment flag)
     forces = np.array([k for k, v in enumerate(bogie.output_specs) if "force" in v.name])
+    rail = np.array([k for k, v in enumerate(bogie.output_specs)          # the track's
+                     if v.name.endswith(("force_lateral", "force_vertical"))]
+                    + [bogie.output_index("vehicle.speed")])
     means = np.array([bogie.output_index("derailment"), 2] + [
         k for k, v in enumerate(bogie.output_specs) if v.name.endswith("y_over_q_mean")])
     for t in (0.0, 0.37, 2.9):
-        for idx in (motion, mixed, motion[:1], forces, means):
+        for idx in (motion, mixed, motion[:1], forces, means, rail):
             assert np.array_equal(bogie.selected_outputs(t, x, u, idx),
                                   bogie.outputs(t, x, u)[idx])
             y, dx = bogie.outputs_and_derivatives(t, x, u, idx)     # one evaluation

@@ -623,6 +623,41 @@ def bogie_outputs(t, x, u, mi, mr, ci, cr, tables, work, oi, orr, mean_s, mean_a
     return rates
 
 
+#: Rows of :data:`RESULT_ROWS` that :func:`bogie_forces` gives without the diagnostics:
+#: the generalised forces and moments, the spin torque and the rail forces.
+FORCE_ROWS = 8
+
+
+@kernel
+def bogie_forces(t, x, u, mi, mr, ci, cr, tables, work, sources, y):
+    """The outputs whose gather sources (``oi`` of :func:`bogie_outputs`) are ``sources``
+    into ``y``, where each is the speed (0), the position (1), the friction (4) or one of
+    the first
+    :data:`FORCE_ROWS` result rows of a wheel (the wheel forces and moments, the spin
+    torque, the rail forces: the track's inputs), from :func:`bogie_rates` alone, without
+    the diagnostics, the sliding mean and the traction rows: the same numbers as
+    :func:`bogie_outputs`.  Returns the rates."""
+    rates = bogie_rates(t, x, u, mi, mr, ci, cr, tables, work)
+    _, _, scratch = model_layout(mi, mr, work)
+    forces, spin_torque, point = scratch[3], scratch[4], scratch[6]
+    nwh = 2 * mi[0]
+    for k in range(sources.shape[0]):
+        src = sources[k]
+        if src < 5:                 # the speed, the position (2 and 3 are never asked)
+            y[k] = point[2] if src == 4 else point[src]
+            continue
+        r, w = (src - 5) // nwh, (src - 5) % nwh
+        if r < 5:
+            y[k] = forces[r, w]
+        elif r == 5:
+            y[k] = spin_torque[w]
+        elif r == 6:
+            y[k] = -forces[1, w]
+        else:
+            y[k] = -forces[2, w]
+    return rates
+
+
 @kernel
 def bogie_end_step(t, x, u, mi, mr, ci, cr, tables, work, out, s, a, v, s_first, length,
                    newest, newest_position):

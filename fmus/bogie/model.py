@@ -64,7 +64,8 @@ from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
 from .interface import RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
 from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, OR_FIELDS, RESULT_ROWS,
-                      Y_OVER_Q_ROW, bogie_derivatives, bogie_end_step, bogie_outputs, bogie_rates,
+                      FORCE_ROWS, Y_OVER_Q_ROW, bogie_derivatives, bogie_end_step,
+                      bogie_forces, bogie_outputs, bogie_rates,
                       friction, model_layout, motion, pack, work_size)
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
 from .suspension import FRAME_DOF, WHEELSET_DOF, primary_matrices
@@ -200,9 +201,14 @@ class BogieModel(Model):
         gather = self._oi[:self._n_outputs]
         self._mean_free = ~((gather == 2) | (gather == 3)
                             | ((gather >= first_mean) & (gather < first_mean + nwh)))
-        #: ``selected_outputs``' choice per index set (its bytes): the motion rows, or
-        #: whether every output is needed with the sliding mean
-        self._selections: dict[bytes, list | bool] = {}
+        # the outputs kernels.bogie_forces gives from the rates alone (the speed, the
+        # position, the friction and the first FORCE_ROWS result rows: the wheel forces)
+        self._force_only = ((gather <= 1) | (gather == 4)
+                            | ((gather >= 5) & (gather < 5 + FORCE_ROWS * nwh)))
+        #: ``selected_outputs``' choice per index set (its bytes): the motion rows, the
+        #: gather sources for kernels.bogie_forces (an int64 array), or whether every
+        #: output is needed with the sliding mean
+        self._selections: dict[bytes, list | np.ndarray | bool] = {}
 
     def _rates(self, t, x, u) -> np.ndarray:
         """[velocities, accelerations] at (t [s], x, u): one call of ``kernels.bogie_rates``,
@@ -602,16 +608,19 @@ class BogieModel(Model):
         self._last_point = (t, x.tobytes(), u.tobytes(), float(self._kernel_work[-2]), rates)
         return y
 
-    def _selection(self, indices) -> list | bool:
+    def _selection(self, indices) -> list | np.ndarray | bool:
         """How to compute the outputs ``indices``: the rows of ``kernels.motion`` (a list),
-        or every output with (True) or without (False) the sliding mean of Y/Q; decided
-        once per index set (the monolithic programs reuse theirs)."""
+        the gather sources of ``kernels.bogie_forces`` (an array: the wheel forces from the
+        rates alone), or every output with (True) or without (False) the sliding mean of
+        Y/Q; decided once per index set (the monolithic programs reuse theirs)."""
         key = indices.tobytes()
         choice = self._selections.get(key)
         if choice is None:
             wanted = indices.tolist()
             if all(k in self._motion_picks for k in wanted):
                 choice = [self._motion_picks[k] for k in wanted]
+            elif self._force_only[indices].all():
+                choice = np.ascontiguousarray(self._oi[indices], dtype=np.int64)
             else:
                 choice = not bool(self._mean_free[indices].all())     # with the mean?
             self._selections[key] = choice
@@ -621,13 +630,15 @@ class BogieModel(Model):
         """The outputs ``indices`` at (t [s], x, u) (``Model.selected_outputs``): when they
         are only ``vehicle.speed`` [m/s] and ``vehicle.position`` [m], from ``kernels.motion``
         alone (the constant speed, or the car body's inputs; the same numbers as
-        :meth:`outputs`, without the contact); where none depends on the sliding mean of Y/Q
-        (the wheel forces on the rails the track reads, say), from the outputs without it
-        (the same numbers; 2.5 us less with a 2 m mean of 120 samples); else from every
-        output."""
+        :meth:`outputs`, without the contact); the wheel forces (those the track reads) from
+        ``kernels.bogie_forces``, the rates alone; where none depends on the sliding mean of
+        Y/Q, from the outputs without it; else from every output (the same numbers in all
+        four)."""
         choice = self._selection(indices)
         if choice is True or choice is False:
             return self.outputs(t, x, u, choice)[indices]
+        if isinstance(choice, np.ndarray):
+            return self.outputs_and_derivatives(t, x, u, indices)[0]
         point = motion(float(t), np.ascontiguousarray(u, dtype=float), self._mi, self._mr)
         return np.array([point[r] for r in choice])
 
@@ -638,6 +649,12 @@ class BogieModel(Model):
         ``selected_outputs`` then ``derivatives`` would key the rates on the exact point
         to hand them on; the motion alone from ``kernels.motion``."""
         choice = self._selection(indices)
+        if isinstance(choice, np.ndarray):
+            y = np.empty(choice.shape[0])
+            rates = bogie_forces(float(t), np.ascontiguousarray(x, dtype=float),
+                                 np.ascontiguousarray(u, dtype=float), *self._kernel_args,
+                                 choice, y)
+            return y, rates
         if choice is True or choice is False:
             x = np.ascontiguousarray(x, dtype=float)
             u = np.ascontiguousarray(u, dtype=float)
