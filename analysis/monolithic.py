@@ -9,7 +9,9 @@ reads, so that every chain of direct feedthrough settles (as the master's initia
 does) with the fewest evaluations (on the default scenario bogie, track, bogie); an
 evaluation at inputs not settled yet asks a model only for the settled outputs read from it
 (``Model.selected_outputs``: the bogie's speed and position for the track, without its
-contact, 1.3 us against 7 us for every output); an algebraic loop falls back to as many
+contact, 1.3 us against 7 us for every output; at its final inputs the wheel forces the
+track reads with its derivatives, from its rates alone, ``Model.outputs_and_derivatives``);
+an algebraic loop falls back to as many
 rounds over the scenario's order as there are components.  The evaluation order is the
 scenario's stepping order unless another one settles every output in fewer evaluations
 (``Assembly.evaluation_order``: the default scenario steps the track first for its

@@ -54,6 +54,14 @@ work the doStep clock does not see), ~14 us in the FMU state save/restore/free, 
 the sets, ~31 us (58 before) in the solve's Python and kernels (the wrappers' calibrated
 cost subtracted, so the parts add up to more than the unwrapped run).
 
+At the default of session 9 (H = 0.25 ms, the track stepped first, the autoregressive
+predictor: 1.075 trials per step over these 0.3 s): 55-57 us per trial (rounds 55.7 / 54.9 /
+57.2), 59-61 us per step against 101 at session 8 (52 us x 1.95).  With about one trial a
+step the per-step costs dominate: the state save and free of both FMUs (2.9 and 3.3 us, the
+parameters' dict now shared by the states instead of copied), the predictor (one kernel,
+~7 us), the solve's Python; the stop condition's output comes with the trials' gets
+(``Exchange`` watched), not with a get of its own per step.
+
 Only the public master API is used, so the same file measures an older commit (copy it into
 a worktree of that commit and run it with that worktree's environment).
 """

@@ -34,6 +34,15 @@ position alone (``selected``) 1.12; the same 49625 right-hand sides (16542 per s
 s) and the same results.  The split of the 28 us (``analysis/monolithic.py``): the models'
 calls 12.6, the assembly's own work 4, scipy's DOP853 about 8, the recording about 3.  The
 timed run's split adds about 1 us per timed call (two ``process_time`` calls).
+
+At the default of session 9 (H = 0.25 ms: twice the communication points, at each of which
+the bogie's sliding mean of Y/Q advances, ~15 us each), alternately with 11816fc (its own
+benchmark and 0.5 ms scenario): real-time factor 1.89 / 2.16 against 1.87 / 1.97, after the
+right-hand side asked the bogie only for the wheel forces the track reads, from its rates
+alone and with its derivatives from the same evaluation (``Model.selected_outputs``,
+``Model.outputs_and_derivatives``), and the solver stepped in the run's own loop; in other
+rounds of the same hour 1.78-1.90 (the machine's speed varies by 10-30 %).  The split
+"in solve_ivp" is now the solver's own clock (``algorithm_stats["solver_cpu_s"]``).
 """
 
 from __future__ import annotations
