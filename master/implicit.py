@@ -57,7 +57,7 @@ The predictor and the stepping order (issue 13, item 3).  The interface signals 
 bogie on the elastic track carry the rail's vibration on the Hertz springs: the vertical
 wheel forces ring at about 490 Hz (0.77 rad per step at H = 0.25 ms, 1.5 at 0.5 ms), the
 lateral ones up to the step's Nyquist frequency (spectra of 0.1-0.6 s of the 2.1 mm case at
-0.5 ms; the monolithic reference's guiding force has 55-60 % of the co-simulation's
+0.5 ms; the monolithic reference's guiding force has 50-57 % of the co-simulation's
 amplitude above 400 Hz: the vibration is physical, the coupling's residuals add to it).  A
 polynomial extrapolation does not follow a sinusoid that turns by a radian a step; a
 linear recurrence does: a trend of degree d plus n damped sinusoids obeys
