@@ -543,7 +543,8 @@ class _LeanPlan:
     target (the same numbers as applying every link at every step: the outputs of an
     evaluation do not change).  An evaluation followed by links into its own model (at
     inputs not settled yet) of a model with its own ``Model.selected_outputs`` selects the
-    settled outputs read from it (:meth:`_program`).
+    settled outputs read from it, and so does every evaluation in the right-hand side's and
+    the discrete states' programs (:meth:`_program`'s ``select_last``).
     ``plan`` is the plan, or None for an algebraic loop; the rest is what it was made
     from."""
 
@@ -903,19 +904,12 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
         while status is None and stop_reason is None:
             c0 = _time.process_time()
             message = solver.step()
-            if solver.status == "failed":
-                solver_cpu += _time.process_time() - c0
-                status = -1
-                break
-            if solver.status == "finished":
-                status = 0
+            status = {"failed": -1, "finished": 0}.get(solver.status)
             # the points up to the step's end, as solve_ivp takes them (t_eval <= t)
-            j_new = int(np.searchsorted(t_eval, solver.t, side="right"))
-            if j_new == j:
-                solver_cpu += _time.process_time() - c0
-                continue
-            times = t_eval[j:j_new]
-            states = np.ascontiguousarray(solver.dense_output()(times).T)
+            times = t_eval[j:j if status == -1 else
+                           int(np.searchsorted(t_eval, solver.t, side="right"))]
+            if times.size:
+                states = np.ascontiguousarray(solver.dense_output()(times).T)
             solver_cpu += _time.process_time() - c0
             for k, t in enumerate(times):
                 x = states[k]
@@ -934,7 +928,7 @@ def simulate_monolithic(scenario: Scenario, output_dir, rtol: float = DEFAULT_RT
                         stop_reason = f"stopped at t = {t:.6g} s: {text}"
                 if stop_reason:
                     break
-            j = j_new
+            j += times.size
     finally:
         recorder.close()
     wall = _time.perf_counter() - wall0

@@ -13,7 +13,7 @@ import numpy as np
 from ..common import carbody_bogie as cb
 from ..common.model import Variable
 from ..common.wheel_rail import SIDES, vehicle_inputs
-from .kernels import RESULT_ROWS
+from .kernels import RESULT_ROWS, SOURCE_FIELDS
 from .suspension import FRAME_DOF, WHEELSET_DOF
 
 RAIL_INPUTS = (
@@ -172,7 +172,7 @@ class BogieInterface:
         nw = self.nw
         nwh = 2 * nw
         nq = len(FRAME_DOF) + (len(WHEELSET_DOF) + 2) * nw
-        fields = 5                # after speed, position, derailment, max Y/Q, friction
+        fields = SOURCE_FIELDS    # after speed, position, derailment, max Y/Q, friction
         mean0 = fields + len(RESULT_ROWS) * nwh
         q0 = mean0 + nwh
         v0, a0 = q0 + nq, q0 + 2 * nq

@@ -33,7 +33,9 @@ the present point as its newest sample (``criteria.sliding_mean_with`` on the bu
 ``criteria.SlidingMean``), the derailment flag, the traction rows (:func:`traction_rows`)
 and the output vector by one gather; its own constants are ``oi`` (the gather, the spin
 and x positions) and ``orr`` (:data:`OR_FIELDS`).  ``end_step`` reuses the Y/Q and the
-position of the outputs at its point, or evaluates them with :func:`bogie_y_over_q`.
+position of the outputs at its point, or evaluates them and updates the sliding mean with
+:func:`bogie_end_step`; :func:`bogie_forces` gives the wheel forces the track reads from the
+rates alone (the monolithic right-hand side).
 """
 
 from __future__ import annotations
@@ -465,6 +467,11 @@ RESULT_ROWS = ("force_x", "force_y", "force_z", "moment_roll", "moment_yaw", "sp
                "xi_x", "xi_y", "xi_sp", "rolling_radius")
 #: The row of Y/Q in :data:`RESULT_ROWS`.
 Y_OVER_Q_ROW = RESULT_ROWS.index("y_over_q")
+#: The head of the source vector of :func:`bogie_outputs`' gather: speed, position, the
+#: derailment flag, the largest Nadal ratio, the friction coefficient; the result rows of
+#: every wheel follow, then every wheel's sliding mean of Y/Q
+#: (``interface.BogieInterface._output_gather``).
+SOURCE_FIELDS = 5
 
 
 @kernel
@@ -594,13 +601,13 @@ def bogie_outputs(t, x, u, mi, mr, ci, cr, tables, work, oi, orr, mean_s, mean_a
     # the source vector of the gather: head, result rows, means, q and v, accelerations,
     # traction rows
     n_rows = result.shape[0]
-    source = np.empty(5 + (n_rows + 1) * nwh + 3 * nq + traction.size)
+    source = np.empty(SOURCE_FIELDS + (n_rows + 1) * nwh + 3 * nq + traction.size)
     source[0] = speed
     source[1] = position
     source[2] = 1.0 if derailed else 0.0
     source[3] = np.max(ratio)
     source[4] = mu
-    o = 5
+    o = SOURCE_FIELDS
     for r in range(n_rows):
         for w in range(nwh):
             source[o] = result[r, w]
@@ -643,10 +650,10 @@ def bogie_forces(t, x, u, mi, mr, ci, cr, tables, work, sources, y):
     nwh = 2 * mi[0]
     for k in range(sources.shape[0]):
         src = sources[k]
-        if src < 5:                 # the speed, the position (2 and 3 are never asked)
+        if src < SOURCE_FIELDS:     # the speed, the position (2 and 3 are never asked)
             y[k] = point[2] if src == 4 else point[src]
             continue
-        r, w = (src - 5) // nwh, (src - 5) % nwh
+        r, w = (src - SOURCE_FIELDS) // nwh, (src - SOURCE_FIELDS) % nwh
         if r < 5:
             y[k] = forces[r, w]
         elif r == 5:
@@ -660,15 +667,16 @@ def bogie_forces(t, x, u, mi, mr, ci, cr, tables, work, sources, y):
 
 @kernel
 def bogie_end_step(t, x, u, mi, mr, ci, cr, tables, work, out, s, a, v, s_first, length,
-                   newest, newest_position):
+                   newest_position):
     """``BogieModel.end_step`` at a point the outputs were not evaluated at, in one call:
     every wheel's Y/Q into ``out`` (:func:`bogie_y_over_q`), the track distance run there
-    (``newest`` [m], the distance of the sliding mean's newest sample, plus |position -
-    ``newest_position``| [m]; 0 for the first sample, ``s`` empty) and the sliding mean's
+    (that of the sliding mean's newest sample plus |position - ``newest_position``| [m];
+    0 for the first sample, ``s`` empty) and the sliding mean's
     buffer (s, a, v, s_first) after that sample (``criteria.sliding_update``, averaging
     ``length`` [m]).  Returns (the bogie centre's track position [m], s, a, v, s_first)."""
     position = bogie_y_over_q(t, x, u, mi, mr, ci, cr, tables, work, out)
-    distance = newest + abs(position - newest_position) if s.shape[0] else 0.0
+    n = s.shape[0]
+    distance = s[n - 1] + abs(position - newest_position) if n else 0.0
     s2, a2, v2, first = sliding_update(s, a, v, s_first, length, distance, out)
     return position, s2, a2, v2, first
 

@@ -64,7 +64,7 @@ from ..common.units import GRAVITY
 from .contact_forces import RAIL_ROWS, WHEEL_ROWS, WheelRailContact
 from .interface import RAIL_INPUTS, WHEEL_OUTPUTS, BogieInterface
 from .kernels import (FRICTION_CODES, MI_FIELDS, MR_FIELDS, OR_FIELDS, RESULT_ROWS,
-                      FORCE_ROWS, Y_OVER_Q_ROW, bogie_derivatives, bogie_end_step,
+                      FORCE_ROWS, SOURCE_FIELDS, Y_OVER_Q_ROW, bogie_derivatives, bogie_end_step,
                       bogie_forces, bogie_outputs, bogie_rates,
                       friction, model_layout, motion, pack, work_size)
 from .parameters import COCO_060EA, COCO_060EA_POSITIONS, Y32_POSITIONS, bogie_parameters
@@ -195,16 +195,18 @@ class BogieModel(Model):
                               names.index("vehicle.position"): 2}
         # the outputs that depend on the sliding mean of Y/Q (the means, the largest Nadal
         # ratio, the derailment flag): their positions in the gather's source vector are 2,
-        # 3 and the block of the means after the result rows (kernels.bogie_outputs)
-        n_rows, nwh = len(RESULT_ROWS), 2 * nw
-        first_mean = 5 + n_rows * nwh
+        # 3 and the block of the means after the result rows (kernels.SOURCE_FIELDS)
+        nwh = 2 * nw
+        first_mean = SOURCE_FIELDS + len(RESULT_ROWS) * nwh
         gather = self._oi[:self._n_outputs]
         self._mean_free = ~((gather == 2) | (gather == 3)
                             | ((gather >= first_mean) & (gather < first_mean + nwh)))
         # the outputs kernels.bogie_forces gives from the rates alone (the speed, the
         # position, the friction and the first FORCE_ROWS result rows: the wheel forces)
         self._force_only = ((gather <= 1) | (gather == 4)
-                            | ((gather >= 5) & (gather < 5 + FORCE_ROWS * nwh)))
+                            | ((gather >= SOURCE_FIELDS)
+                               & (gather < SOURCE_FIELDS + FORCE_ROWS * nwh)))
+        self._y_over_q = np.empty(nwh)   # end_step's Y/Q (the sliding mean copies it)
         #: ``selected_outputs``' choice per index set (its bytes): the motion rows, the
         #: gather sources for kernels.bogie_forces (an int64 array), or whether every
         #: output is needed with the sliding mean
@@ -596,6 +598,10 @@ class BogieModel(Model):
         newest sample, the derailment flag, the traction rows and the output vector);
         without ``with_mean`` the outputs that depend on the sliding mean (``_mean_free``
         false) are not computed (0; ``selected_outputs``)."""
+        return self._outputs_and_rates(t, x, u, with_mean)[0]
+
+    def _outputs_and_rates(self, t, x, u, with_mean: bool):
+        """:meth:`outputs` and the rates computed on the way (the derivatives)."""
         x = np.ascontiguousarray(x, dtype=float)
         u = np.ascontiguousarray(u, dtype=float)
         y = np.empty(self._n_outputs)
@@ -606,7 +612,16 @@ class BogieModel(Model):
         # side asks for both) and end_step its position and Y/Q: kept, keyed on the exact
         # (t, x, u)
         self._last_point = (t, x.tobytes(), u.tobytes(), float(self._kernel_work[-2]), rates)
-        return y
+        return y, rates
+
+    def _forces_and_rates(self, t, x, u, sources):
+        """The outputs of gather ``sources`` (wheel forces, speed, position, friction) and
+        the rates, from ``kernels.bogie_forces``."""
+        y = np.empty(sources.shape[0])
+        rates = bogie_forces(float(t), np.ascontiguousarray(x, dtype=float),
+                             np.ascontiguousarray(u, dtype=float), *self._kernel_args,
+                             sources, y)
+        return y, rates
 
     def _selection(self, indices) -> list | np.ndarray | bool:
         """How to compute the outputs ``indices``: the rows of ``kernels.motion`` (a list),
@@ -638,7 +653,7 @@ class BogieModel(Model):
         if choice is True or choice is False:
             return self.outputs(t, x, u, choice)[indices]
         if isinstance(choice, np.ndarray):
-            return self.outputs_and_derivatives(t, x, u, indices)[0]
+            return self._forces_and_rates(t, x, u, choice)[0]
         point = motion(float(t), np.ascontiguousarray(u, dtype=float), self._mi, self._mr)
         return np.array([point[r] for r in choice])
 
@@ -650,19 +665,9 @@ class BogieModel(Model):
         to hand them on; the motion alone from ``kernels.motion``."""
         choice = self._selection(indices)
         if isinstance(choice, np.ndarray):
-            y = np.empty(choice.shape[0])
-            rates = bogie_forces(float(t), np.ascontiguousarray(x, dtype=float),
-                                 np.ascontiguousarray(u, dtype=float), *self._kernel_args,
-                                 choice, y)
-            return y, rates
+            return self._forces_and_rates(t, x, u, choice)
         if choice is True or choice is False:
-            x = np.ascontiguousarray(x, dtype=float)
-            u = np.ascontiguousarray(u, dtype=float)
-            y = np.empty(self._n_outputs)
-            rates = bogie_outputs(float(t), x, u, *self._kernel_args, self._oi, self._or,
-                                  *self._y_over_q_mean.buffer, self._mean_position,
-                                  self._result, y, choice)
-            self._last_point = None      # the result rows are this point's, not keyed
+            y, rates = self._outputs_and_rates(t, x, u, choice)
             return y[indices], rates
         return self.selected_outputs(t, x, u, indices), self.derivatives(t, x, u)
 
@@ -681,10 +686,10 @@ class BogieModel(Model):
         else:
             # Y/Q, the distance run and the sliding mean's update in one kernel call
             s, a, v, s_first = mean.buffer
-            position, *buffer = bogie_end_step(
-                float(t), x, u, *self._kernel_args, np.empty(2 * self.n_wheelsets), s, a, v,
-                s_first, mean.length, mean.distance, self._mean_position)
-            mean.buffer = tuple(buffer)
+            position, s, a, v, s_first = bogie_end_step(
+                float(t), x, u, *self._kernel_args, self._y_over_q, s, a, v, s_first,
+                mean.length, self._mean_position)
+            mean.buffer = (s, a, v, s_first)
             position = float(position)
         self._mean_position = position
 
